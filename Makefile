@@ -1,0 +1,37 @@
+# Set-up and the two Quickstart commands. Every target that needs the package
+# depends on `install`, which creates .venv on a fresh machine.
+PY ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: install demo test lint typecheck pytest bench clean
+
+$(STAMP): pyproject.toml
+	@test -x $(BIN)/python || $(PY) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[test,video]"
+	@touch $(STAMP)
+
+install: $(STAMP)
+
+demo: install
+	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/simplehands demo --out out
+
+lint: install
+	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff format --check src tests benchmarks
+
+typecheck: install
+	$(BIN)/mypy
+
+pytest: install
+	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/pytest -q
+
+test: lint typecheck pytest
+
+bench: install
+	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/python benchmarks/run_all.py
+
+clean:
+	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache

@@ -1,0 +1,52 @@
+"""Write files so that a reader never sees one half-written.
+
+Outputs go to a temporary name in the destination folder and are renamed over the
+final name with :func:`os.replace` only once complete; a crash leaves at most a stray
+temporary file, never a truncated output.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
+    """Yield a temporary path beside ``path``; rename it to ``path`` on success.
+
+    The temporary name keeps the suffix of ``path`` so that writers that choose a
+    format from the suffix (matplotlib, imageio) still do the right thing.
+    """
+    final = Path(path)
+    final.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp_name = tempfile.mkstemp(
+        prefix=f".{final.stem}.", suffix=f".tmp{final.suffix}", dir=final.parent
+    )
+    os.close(fd)
+    tmp = Path(tmp_name)
+    try:
+        yield tmp
+        os.replace(tmp, final)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
+    """Write ``text`` to ``path`` atomically and return the final path."""
+    with atomic_path(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+    return Path(path)
+
+
+def save_figure_atomic(fig: object, path: str | os.PathLike[str], **kwargs: object) -> Path:
+    """Save a matplotlib figure to ``path`` atomically (format from the suffix)."""
+    final = Path(path)
+    fmt = final.suffix.lstrip(".") or "png"
+    with atomic_path(final) as tmp:
+        fig.savefig(tmp, format=fmt, **kwargs)  # type: ignore[attr-defined]
+    return final

@@ -1,0 +1,1 @@
+"""The ``simplehands`` command line: thin commands over library calls."""

@@ -1,0 +1,92 @@
+"""The project's exceptions and the small validators that raise them.
+
+Every error a user can cause is a :class:`SimpleHandsError`; the CLI turns it into one
+line on stderr and exit code 2. Bad parameters name the parameter, the value and what
+is allowed (``ParameterError``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+
+class SimpleHandsError(ValueError):
+    """Base class of every error a user of simplehands can cause."""
+
+
+class ParameterError(SimpleHandsError):
+    """A parameter outside its valid range.
+
+    Parameters
+    ----------
+    name : str
+        The parameter, as the user spells it (``"ratio"``, ``"--radius"``).
+    value : object
+        The offending value.
+    allowed : str
+        What is allowed, e.g. ``"a finite number in (0, 1]"``.
+    """
+
+    def __init__(self, name: str, value: Any, allowed: str) -> None:
+        self.name = name
+        self.value = value
+        self.allowed = allowed
+        super().__init__(f"{name}={value!r} is invalid: expected {allowed}")
+
+
+def check_finite(name: str, value: float) -> float:
+    """Return ``value`` as a float, or raise if it is NaN or infinite."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(name, value, "a finite number") from None
+    if not math.isfinite(v):
+        raise ParameterError(name, value, "a finite number")
+    return v
+
+
+def check_positive(name: str, value: float) -> float:
+    """Return ``value`` as a float, or raise unless it is finite and > 0."""
+    v = check_finite(name, value)
+    if v <= 0.0:
+        raise ParameterError(name, value, "a finite number > 0")
+    return v
+
+
+def check_nonnegative(name: str, value: float) -> float:
+    """Return ``value`` as a float, or raise unless it is finite and >= 0."""
+    v = check_finite(name, value)
+    if v < 0.0:
+        raise ParameterError(name, value, "a finite number >= 0")
+    return v
+
+
+def check_range(
+    name: str,
+    value: float,
+    low: float,
+    high: float,
+    *,
+    low_open: bool = False,
+    high_open: bool = False,
+) -> float:
+    """Return ``value`` as a float, or raise unless it lies in the given interval."""
+    v = check_finite(name, value)
+    lo_ok = v > low if low_open else v >= low
+    hi_ok = v < high if high_open else v <= high
+    if not (lo_ok and hi_ok):
+        interval = f"{'(' if low_open else '['}{low:g}, {high:g}{')' if high_open else ']'}"
+        raise ParameterError(name, value, f"a finite number in {interval}")
+    return v
+
+
+def check_int_range(name: str, value: int, low: int, high: int | None = None) -> int:
+    """Return ``value`` as an int, or raise unless ``low <= value <= high``."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or int(value) != value:
+        raise ParameterError(name, value, "an integer")
+    v = int(value)
+    if v < low or (high is not None and v > high):
+        allowed = f"an integer >= {low}" if high is None else f"an integer in [{low}, {high}]"
+        raise ParameterError(name, value, allowed)
+    return v

@@ -1,0 +1,1 @@
+"""Layer `geometry` (see ARCHITECTURE.md)."""

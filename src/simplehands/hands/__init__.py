@@ -1,0 +1,1 @@
+"""Layer `hands` (see ARCHITECTURE.md)."""

@@ -1,0 +1,1 @@
+"""Layer `localize` (see ARCHITECTURE.md)."""

@@ -1,0 +1,1 @@
+"""Layer `plots` (see ARCHITECTURE.md)."""

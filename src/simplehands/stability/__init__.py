@@ -1,0 +1,10 @@
+"""Analytic quasi-static models of the simple hand (the paper's Sec. 2).
+
+Pure, vectorized math: specs and arrays in, arrays or frozen results out. No I/O,
+no MuJoCo.
+"""
+
+from simplehands.stability.layout import FingerLayout
+from simplehands.stability.sphere_angles import center_contact_angle, finger_angles
+
+__all__ = ["FingerLayout", "center_contact_angle", "finger_angles"]

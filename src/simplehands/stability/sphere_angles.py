@@ -1,0 +1,77 @@
+"""The finger angle at which a line finger first touches a sphere (Sec. 2.2).
+
+For a sphere of radius r at (x, y, z) in a finger's frame (x toward the palm centre
+from the pivot, y across the finger's plane, z up), the paper's formula is
+
+    theta = pi/2 - atan(z / x) - atan( sqrt(r^2 - y^2) / sqrt(x^2 + y^2 + z^2 - r^2) ).
+
+The second term is the elevation of the sphere centre seen from the pivot; the third
+is the half-angle of the tangent from the pivot to the circle in which the finger's
+plane cuts the sphere. A cylindrical finger of radius rho touches the sphere when
+its axis does so for a sphere of radius r + rho, so ``contact_radius`` generalizes the
+line finger (rho = 0) to the simulated cylinders.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from simplehands.stability.layout import FingerLayout
+
+
+def finger_angles(
+    xy: ArrayLike,
+    radius: float,
+    layout: FingerLayout,
+    *,
+    height: ArrayLike | None = None,
+    finger_radius: float = 0.0,
+) -> NDArray[np.float64]:
+    """Contact angle of every finger with a sphere, vectorized over positions.
+
+    Parameters
+    ----------
+    xy : (..., 2) float
+        Sphere centre in the palm plane, length unit of ``layout``.
+    radius : float
+        Sphere radius r.
+    layout : FingerLayout
+        Finger pivots.
+    height : (...) float, optional
+        Height z of the centre above the palm; default r (palmar contact).
+    finger_radius : float
+        Radius of cylindrical fingers (0 for the paper's line fingers).
+
+    Returns
+    -------
+    theta : (..., N) float, rad
+        Finger angles; NaN where the finger's plane misses the sphere or the pivot
+        lies inside it (no contact is possible).
+    """
+    xy = np.asarray(xy, dtype=np.float64)
+    inward, lateral = layout.finger_coordinates(xy)
+    z = np.full(xy.shape[:-1], radius) if height is None else np.asarray(height, np.float64)
+    z = z[..., None]
+    rho = radius + finger_radius
+    chord2 = rho * rho - lateral * lateral
+    tangent2 = inward * inward + lateral * lateral + z * z - rho * rho
+    ok = (chord2 >= 0.0) & (tangent2 > 0.0)
+    with np.errstate(invalid="ignore"):
+        theta = 0.5 * np.pi - np.arctan2(z, inward) - np.arctan2(np.sqrt(chord2), np.sqrt(tangent2))
+    return np.where(ok, theta, np.nan)
+
+
+def center_contact_angle(radius: float, palm_radius: float, finger_radius: float = 0.0) -> float:
+    """Finger angle of a sphere centred on the palm, in palmar contact.
+
+    Closed form of :func:`finger_angles` at the origin:
+    ``pi/2 - atan(r / R) - atan((r + rho) / sqrt(R^2 + r^2 - (r + rho)^2))``, which for
+    line fingers (rho = 0) is ``pi/2 - 2 atan(r / R)``.
+    """
+    rho = radius + finger_radius
+    return float(
+        0.5 * np.pi
+        - np.arctan2(radius, palm_radius)
+        - np.arctan2(rho, np.sqrt(palm_radius**2 + radius**2 - rho**2))
+    )

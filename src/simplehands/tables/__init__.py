@@ -1,0 +1,1 @@
+"""Layer `tables` (see ARCHITECTURE.md)."""

@@ -1,0 +1,1 @@
+"""Whole jobs: paper-figure reproduction, and later bin-picking campaigns."""
