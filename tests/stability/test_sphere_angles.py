@@ -68,3 +68,57 @@ def test_vectorized_equals_loop_and_nan_when_missing() -> None:
     # A tiny sphere far from finger 0's plane: that finger cannot touch it.
     far = finger_angles(np.array([0.0, 0.5]), 0.05, layout)
     assert math.isnan(far[0])
+
+
+#: Central differences with step H have truncation error O(H^2) ~ 1e-10 here, and
+#: round-off O(eps / H^2) ~ 1e-6 for second differences: the bounds below sit above both.
+FD_STEP = 1e-5
+FD_GRAD_TOL = 1e-8
+FD_HESS_TOL = 2e-5
+
+
+def test_derivatives_match_finite_differences() -> None:
+    from simplehands.stability import finger_angle_derivatives
+
+    rng = np.random.default_rng(11)
+    layout = FingerLayout.equally_spaced(3, 1.0)
+    for _ in range(25):
+        r = rng.uniform(0.1, 1.0)
+        rho = rng.uniform(0.0, 0.05)
+        xy = rng.uniform(-0.05, 0.05, size=2)
+        _, grad, hess = finger_angle_derivatives(xy, r, layout, finger_radius=rho)
+        for k in range(2):
+            e = np.zeros(2)
+            e[k] = FD_STEP
+            tp = finger_angles(xy + e, r, layout, finger_radius=rho)
+            tm = finger_angles(xy - e, r, layout, finger_radius=rho)
+            np.testing.assert_allclose(grad[:, k], (tp - tm) / (2 * FD_STEP), atol=FD_GRAD_TOL)
+            _, gp, _ = finger_angle_derivatives(xy + e, r, layout, finger_radius=rho)
+            _, gm, _ = finger_angle_derivatives(xy - e, r, layout, finger_radius=rho)
+            np.testing.assert_allclose(hess[:, :, k], (gp - gm) / (2 * FD_STEP), atol=FD_HESS_TOL)
+
+
+def test_derivatives_match_symbolic() -> None:
+    sympy = pytest.importorskip("sympy")
+    from simplehands.stability import finger_angle_derivatives
+
+    x, y = sympy.symbols("x y", real=True)
+    r, rho_extra, R, phi = 0.37, 0.02, 1.0, 2 * sympy.pi / 3
+    a = R - (x * sympy.cos(phi) + y * sympy.sin(phi))
+    b = -x * sympy.sin(phi) + y * sympy.cos(phi)
+    rho = r + rho_extra
+    theta = (
+        sympy.pi / 2
+        - sympy.atan2(r, a)
+        - sympy.atan(sympy.sqrt(rho**2 - b**2) / sympy.sqrt(a**2 + b**2 + r**2 - rho**2))
+    )
+    point = {x: 0.031, y: -0.017}
+    layout = FingerLayout.equally_spaced(3, R)
+    _, grad, hess = finger_angle_derivatives(
+        np.array([0.031, -0.017]), r, layout, finger_radius=rho_extra
+    )
+    for i, vi in enumerate((x, y)):
+        assert grad[1, i] == pytest.approx(float(sympy.diff(theta, vi).subs(point)), abs=EXACT)
+        for j, vj in enumerate((x, y)):
+            expected = float(sympy.diff(theta, vi, vj).subs(point))
+            assert hess[1, i, j] == pytest.approx(expected, abs=1e-11)

@@ -5,6 +5,15 @@ no MuJoCo.
 """
 
 from simplehands.stability.layout import FingerLayout
-from simplehands.stability.sphere_angles import center_contact_angle, finger_angles
+from simplehands.stability.sphere_angles import (
+    center_contact_angle,
+    finger_angle_derivatives,
+    finger_angles,
+)
 
-__all__ = ["FingerLayout", "center_contact_angle", "finger_angles"]
+__all__ = [
+    "FingerLayout",
+    "center_contact_angle",
+    "finger_angle_derivatives",
+    "finger_angles",
+]

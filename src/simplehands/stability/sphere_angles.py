@@ -62,6 +62,82 @@ def finger_angles(
     return np.where(ok, theta, np.nan)
 
 
+def finger_angle_derivatives(
+    xy: ArrayLike,
+    radius: float,
+    layout: FingerLayout,
+    *,
+    finger_radius: float = 0.0,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Finger angles and their exact first and second derivatives in (x, y).
+
+    The sphere stays in palmar contact (z = r) while it moves in the palm plane.
+    With a = inward, b = lateral, C = rho^2 - b^2, T = a^2 + b^2 + z^2 - rho^2,
+    S = a^2 + z^2 = C + T and q = sqrt(C / T), the derivatives of the formula are
+
+        theta_a  = (z + a q) / S,                theta_b = b / sqrt(C T),
+        theta_aa = ((q - a^2 q / T) S - 2 a (z + a q)) / S^2,
+        theta_ab = -a b / (sqrt(C) T^(3/2)),
+        theta_bb = (C T - b^2 (C - T)) / (C T)^(3/2),
+
+    mapped to the palm frame by the constant Jacobian d(a, b)/d(x, y) of each finger
+    (derivation in ``docs/derivations.md``).
+
+    Parameters
+    ----------
+    xy : (..., 2) float
+        Sphere centre in the palm plane.
+    radius : float
+        Sphere radius r.
+    layout : FingerLayout
+        Finger pivots.
+    finger_radius : float
+        Radius of cylindrical fingers (0 for line fingers).
+
+    Returns
+    -------
+    theta : (..., N) float, rad
+        Finger angles (NaN where no contact is possible, as in :func:`finger_angles`).
+    gradient : (..., N, 2) float, rad per length
+        d theta_i / d(x, y).
+    hessian : (..., N, 2, 2) float, rad per length^2
+        d^2 theta_i / d(x, y)^2. NaN where the finger's plane is tangent to the
+        sphere (C = 0), where the angle is not differentiable.
+    """
+    xy = np.asarray(xy, dtype=np.float64)
+    theta = finger_angles(xy, radius, layout, finger_radius=finger_radius)
+    a, b = layout.finger_coordinates(xy)
+    z = radius
+    rho = radius + finger_radius
+    with np.errstate(invalid="ignore", divide="ignore"):
+        c_ = rho * rho - b * b
+        t_ = a * a + b * b + z * z - rho * rho
+        s_ = a * a + z * z
+        q = np.sqrt(c_ / t_)
+        ct = c_ * t_
+        th_a = (z + a * q) / s_
+        th_b = b / np.sqrt(ct)
+        th_aa = ((q - a * a * q / t_) * s_ - 2.0 * a * (z + a * q)) / (s_ * s_)
+        th_ab = -a * b / (np.sqrt(c_) * t_ * np.sqrt(t_))
+        th_bb = (ct - b * b * (c_ - t_)) / (ct * np.sqrt(ct))
+    # d(a, b)/d(x, y) = [[-cos, -sin], [-sin, cos]] for each finger.
+    cos = -layout.pivots[:, 0] / layout.palm_radius
+    sin = -layout.pivots[:, 1] / layout.palm_radius
+    ja = np.stack([cos, sin], axis=-1)  # da/d(x, y), (N, 2)
+    jb = np.stack([sin, -cos], axis=-1)  # db/d(x, y), (N, 2)
+    grad = th_a[..., None] * ja + th_b[..., None] * jb
+    hess = (
+        th_aa[..., None, None] * (ja[:, :, None] * ja[:, None, :])
+        + th_ab[..., None, None]
+        * (ja[:, :, None] * jb[:, None, :] + jb[:, :, None] * ja[:, None, :])
+        + th_bb[..., None, None] * (jb[:, :, None] * jb[:, None, :])
+    )
+    invalid = np.isnan(theta)
+    grad = np.where(invalid[..., None], np.nan, grad)
+    hess = np.where(invalid[..., None, None], np.nan, hess)
+    return theta, grad, hess
+
+
 def center_contact_angle(radius: float, palm_radius: float, finger_radius: float = 0.0) -> float:
     """Finger angle of a sphere centred on the palm, in palmar contact.
 
