@@ -1,1 +1,5 @@
-"""Layer `geometry` (see ARCHITECTURE.md)."""
+"""Shapes, poses, symmetry groups and convex sections (numpy/scipy only)."""
+
+from simplehands.geometry.polygon import ConvexPolygon
+
+__all__ = ["ConvexPolygon"]
