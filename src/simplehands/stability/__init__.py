@@ -5,6 +5,12 @@ no MuJoCo.
 """
 
 from simplehands.stability.layout import FingerLayout
+from simplehands.stability.sphere import (
+    SphereGrasp,
+    center_eigenvalues,
+    crossover_ratio,
+    potential_derivatives,
+)
 from simplehands.stability.sphere_angles import (
     center_contact_angle,
     finger_angle_derivatives,
@@ -13,7 +19,11 @@ from simplehands.stability.sphere_angles import (
 
 __all__ = [
     "FingerLayout",
+    "SphereGrasp",
     "center_contact_angle",
+    "center_eigenvalues",
+    "crossover_ratio",
     "finger_angle_derivatives",
     "finger_angles",
+    "potential_derivatives",
 ]
