@@ -15,6 +15,7 @@ from simplehands.cli.lazy import LazyGroup
 COMMANDS: dict[str, tuple[str, str]] = {
     "stability": ("simplehands.cli.stability:stability", "Analytic quasi-static models (Sec. 2)."),
     "sim": ("simplehands.cli.sim:sim", "MuJoCo simulation of blind grasps."),
+    "table": ("simplehands.cli.table:table", "Grasp tables: build, info, plot (Sec. 3)."),
     "figures": ("simplehands.cli.figures:figures", "Reproduce the paper's Figs. 4-9."),
     "demo": ("simplehands.cli.demo:demo", "Run the main job on the default configuration."),
 }

@@ -1,0 +1,121 @@
+"""The commands of ``simplehands table``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from simplehands.cli.output import emit, json_option
+
+
+@click.command()
+@click.argument("config", required=False, type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "--out",
+    "out_dir",
+    required=True,
+    type=click.Path(path_type=Path),
+    help="Table folder (Parquet parts).",
+)
+@click.option(
+    "--workers",
+    type=int,
+    default=None,
+    help="Local Dask worker processes [default: CPU count]; 0 = in process.",
+)
+@click.option("--scheduler", default=None, help="Address of an existing Dask scheduler.")
+@click.option("--resume", is_flag=True, help="Keep complete parts, build the missing ones.")
+@click.option("--object", "object_", default=None, help="Object name (single-object scenes).")
+@click.option("--objects", default=None, help="Object counts for bins, e.g. cylinder:10.")
+@click.option("--scene", default=None, help="table, palm or bin.")
+@click.option("--generator", default=None, help="dynamic, kinematic or refine.")
+@click.option("--samples", type=int, default=None, help="Number of grasps.")
+@click.option("--seed", type=int, default=None, help="Root seed.")
+@click.option("--chunk-size", type=int, default=None, help="Samples per part/task.")
+@click.option("--friction", type=float, default=None, help="Friction coefficient.")
+@click.option("--radius", type=float, default=None, help="Object radius override, m.")
+@click.option("--quiet", is_flag=True, help="No progress output.")
+@json_option
+def build(
+    config: Path | None,
+    out_dir: Path,
+    workers: int | None,
+    scheduler: str | None,
+    resume: bool,
+    object_: str | None,
+    objects: str | None,
+    scene: str | None,
+    generator: str | None,
+    samples: int | None,
+    seed: int | None,
+    chunk_size: int | None,
+    friction: float | None,
+    radius: float | None,
+    quiet: bool,
+    as_json: bool,
+) -> None:
+    """Build the grasp table of CONFIG (TOML) and/or the options into OUT."""
+    from simplehands.errors import ParameterError
+    from simplehands.tables.build import build_table
+    from simplehands.tables.spec import TableSpec
+
+    spec = TableSpec.from_toml(config) if config is not None else TableSpec()
+    if object_ is not None and objects is not None:
+        raise ParameterError("--object", object_, "either --object or --objects, not both")
+    overrides = dict(spec.object_overrides)
+    if radius is not None:
+        overrides["radius"] = radius
+    spec = spec.with_overrides(
+        objects=object_ or objects,
+        scene=scene,
+        generator=generator,
+        samples=samples,
+        seed=seed,
+        chunk_size=chunk_size,
+        friction=friction,
+        object_overrides=overrides,
+    )
+    report = build_table(
+        spec,
+        out_dir,
+        workers=workers,
+        scheduler=scheduler,
+        resume=resume,
+        progress=not (quiet or as_json),
+    )
+    result = report.to_dict() | {"spec_digest": spec.digest}
+    emit(
+        result,
+        as_json,
+        summary=(
+            f"table {out_dir}: {report.samples} samples "
+            f"({report.chunks_built} parts built, {report.chunks_kept} kept) "
+            f"in {report.seconds:.1f} s; status {report.status_counts}, "
+            f"held {dict(sorted(report.held_counts.items()))}"
+        ),
+    )
+
+
+@click.command()
+@click.argument("table_dir", type=click.Path(path_type=Path))
+@json_option
+def info(table_dir: Path, as_json: bool) -> None:
+    """Summarize the grasp table in TABLE_DIR."""
+    from simplehands.tables.info import table_info
+
+    summary = table_info(table_dir)
+    emit(summary, as_json)
+
+
+@click.command()
+@click.argument("table_dir", type=click.Path(path_type=Path))
+@click.option(
+    "--out", "out_file", required=True, type=click.Path(path_type=Path), help="PNG file to write."
+)
+def plot(table_dir: Path, out_file: Path) -> None:
+    """Scatter the table in encoder space, coloured by final pose class (Fig. 11b)."""
+    from simplehands.plots.table import plot_table_file
+
+    plot_table_file(table_dir, out_file)
+    click.echo(f"wrote {out_file}")

@@ -1,0 +1,180 @@
+"""Building a grasp table: plan the chunks, map them over Dask, keep what is done.
+
+By default a :class:`distributed.LocalCluster` of worker processes (one thread each,
+since MuJoCo episodes hold the GIL between steps) runs the chunks; ``scheduler`` joins
+an existing cluster instead (its workers must see ``out_dir``, e.g. on a shared
+filesystem). ``workers=0`` runs in this process with no Dask at all (handy for
+debugging and small tables). Each task writes its own part and returns only a
+summary. With ``resume`` the parts already complete are kept and only the missing
+chunks are built; a worker killed mid-chunk has its chunk recomputed by Dask.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from simplehands.errors import ParameterError, SimpleHandsError
+from simplehands.tables.chunk import run_chunk
+from simplehands.tables.progress import Progress
+from simplehands.tables.spec import TableSpec
+from simplehands.tables.storage import inspect_out_dir, staging_dir
+
+
+@dataclass(frozen=True, slots=True)
+class BuildReport:
+    """What a build did.
+
+    Attributes
+    ----------
+    samples : int
+        Rows in the finished table.
+    chunks_built, chunks_kept : int
+        Parts written by this build, and parts kept from an earlier one.
+    status_counts, held_counts : dict
+        Counts over the chunks built now.
+    seconds : float
+        Wall time of the build.
+    """
+
+    out_dir: str
+    samples: int
+    chunks_built: int
+    chunks_kept: int
+    status_counts: dict[str, int] = field(default_factory=dict)
+    held_counts: dict[int, int] = field(default_factory=dict)
+    seconds: float = 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "out_dir": self.out_dir,
+            "samples": self.samples,
+            "chunks_built": self.chunks_built,
+            "chunks_kept": self.chunks_kept,
+            "status_counts": dict(self.status_counts),
+            "held_counts": {str(k): v for k, v in sorted(self.held_counts.items())},
+            "seconds": round(self.seconds, 3),
+        }
+
+
+def build_table(
+    spec: TableSpec,
+    out_dir: str | Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    progress: bool | None = None,
+) -> BuildReport:
+    """Build (or finish, with ``resume``) the table of ``spec`` into ``out_dir``.
+
+    Parameters
+    ----------
+    spec : TableSpec
+    out_dir : path
+        Table folder; refused if it holds anything but parts of this spec's table.
+    workers : int, optional
+        Local worker processes (default: the CPU count); 0 = no Dask, in process.
+    scheduler : str, optional
+        Address of an existing Dask scheduler (``tcp://host:8786``).
+    resume : bool
+        Keep complete parts already in ``out_dir`` and build the rest.
+    progress : bool, optional
+        Show progress on stderr (default on).
+    """
+    out = Path(out_dir)
+    if workers is not None and (isinstance(workers, bool) or workers < 0):
+        raise ParameterError("--workers", workers, "an integer >= 0")
+    state = inspect_out_dir(out, spec)
+    if state.complete and not resume:
+        raise SimpleHandsError(
+            f"--out={str(out)!r} already holds {len(state.complete)} part(s) of this table; "
+            "pass --resume to finish it, or choose a new folder"
+        )
+    out.mkdir(parents=True, exist_ok=True)
+    todo = [c for c in range(spec.n_chunks) if c not in state.complete]
+    bar = Progress(sum(len(spec.chunk_range(c)) for c in todo), "grasps", enabled=progress)
+    statuses: Counter[str] = Counter()
+    held: Counter[int] = Counter()
+    t0 = time.perf_counter()
+
+    def account(summary: dict[str, Any]) -> None:
+        statuses.update(summary["status_counts"])
+        held.update({int(k): v for k, v in summary["held_counts"].items()})
+        bar.update(summary["rows"])
+
+    try:
+        if todo and workers == 0 and scheduler is None:
+            for chunk in todo:
+                account(run_chunk(spec.to_dict(), chunk, str(out)))
+        elif todo:
+            _run_on_dask(spec, todo, out, workers, scheduler, account)
+    finally:
+        bar.close()
+        _remove_empty(staging_dir(out))
+    return BuildReport(
+        out_dir=str(out),
+        samples=spec.samples,
+        chunks_built=len(todo),
+        chunks_kept=len(state.complete),
+        status_counts=dict(statuses),
+        held_counts=dict(held),
+        seconds=time.perf_counter() - t0,
+    )
+
+
+def _run_on_dask(
+    spec: TableSpec,
+    todo: list[int],
+    out: Path,
+    workers: int | None,
+    scheduler: str | None,
+    account: Any,
+) -> None:
+    from distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler is None:
+        n = workers or os.cpu_count() or 1
+        cluster = LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
+        client = Client(cluster)
+    else:
+        client = Client(scheduler)
+    try:
+        spec_dict = spec.to_dict()
+        futures = [
+            client.submit(
+                run_chunk, spec_dict, chunk, str(out.resolve()), key=f"chunk-{spec.digest}-{chunk}"
+            )
+            for chunk in todo
+        ]
+        try:
+            for future in as_completed(futures):
+                account(future.result())
+        except BaseException:
+            client.cancel(futures)
+            raise
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _remove_empty(path: Path) -> None:
+    try:
+        for leftover in path.glob("*.tmp"):
+            leftover.unlink(missing_ok=True)
+        path.rmdir()
+    except OSError:
+        pass

@@ -1,0 +1,226 @@
+"""What a grasp table is made of: the frozen spec that generates it (Sec. 3.1).
+
+A :class:`TableSpec` holds everything that determines a table's data — hand, objects,
+scene, sampler, generator, sample count, chunk size, root seed — so that the same spec
+gives the same table byte for byte. It round-trips through dicts and TOML files and is
+stored as JSON in every part file's schema metadata; its :attr:`~TableSpec.digest`
+identifies the table.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import asdict, dataclass, field, fields, replace
+from pathlib import Path
+from typing import Any
+
+from simplehands.errors import ParameterError, SimpleHandsError
+
+GENERATORS = ("dynamic", "kinematic", "refine")
+SCENES = ("table", "palm", "bin")
+SAMPLERS = ("resting", "uniform", "disk")
+
+
+@dataclass(frozen=True, slots=True)
+class SamplerSpec:
+    """How initial object poses relative to the hand are drawn.
+
+    Parameters
+    ----------
+    kind : str
+        ``"resting"``: one of the object's resting orientations on the palm/table with
+        a random yaw; ``"uniform"``: uniformly random orientations; ``"disk"``:
+        resting orientations with positions uniform in a disk (the default too).
+    position_radius : float
+        Radius of the disk of initial positions about the palm axis, m.
+    yaw : bool
+        Draw a random yaw about the vertical.
+    """
+
+    kind: str = "resting"
+    position_radius: float = 0.01
+    yaw: bool = True
+
+    def __post_init__(self) -> None:
+        if self.kind not in SAMPLERS:
+            raise ParameterError("sampler.kind", self.kind, f"one of {', '.join(SAMPLERS)}")
+        if not (math.isfinite(self.position_radius) and self.position_radius >= 0):
+            raise ParameterError(
+                "sampler.position_radius", self.position_radius, "a finite length >= 0 (m)"
+            )
+
+
+@dataclass(frozen=True, slots=True)
+class TableSpec:
+    """Everything that determines a grasp table.
+
+    Parameters
+    ----------
+    objects : str
+        Object counts as on the CLI, e.g. ``"sphere"`` or ``"cylinder:10"``.
+    scene : str
+        ``"table"``, ``"palm"`` or ``"bin"``.
+    generator : str
+        ``"dynamic"`` (MuJoCo episodes), ``"kinematic"`` (fingers close to first
+        contact), ``"refine"`` (kinematic, then annealed to minimum energy), or a
+        custom ``"package.module:function"`` with the signature of
+        :func:`simplehands.tables.chunk.resolve_generator`'s functions.
+    samples : int
+        Number of grasps in the table.
+    seed : int
+        Root seed; sample ``i`` draws from ``SeedSequence(seed, spawn_key=(i,))``.
+    chunk_size : int
+        Samples per part file and per task (20-100 is a good range).
+    hand : dict
+        The hand spec as a dict (``SimpleHandSpec.to_dict()``); empty = defaults.
+    sampler : SamplerSpec
+        Initial poses.
+    friction : float
+        Sliding friction coefficient of every contact (0 = frictionless).
+    object_overrides : dict
+        Size overrides of the object, e.g. ``{"radius": 0.02}``.
+    """
+
+    objects: str = "sphere"
+    scene: str = "palm"
+    generator: str = "dynamic"
+    samples: int = 1000
+    seed: int = 0
+    chunk_size: int = 50
+    hand: dict[str, Any] = field(default_factory=dict)
+    sampler: SamplerSpec = field(default_factory=SamplerSpec)
+    friction: float = 0.0
+    object_overrides: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.scene not in SCENES:
+            raise ParameterError("scene", self.scene, f"one of {', '.join(SCENES)}")
+        if self.generator not in GENERATORS and not _is_import_path(self.generator):
+            raise ParameterError(
+                "generator",
+                self.generator,
+                f"one of {', '.join(GENERATORS)}, or a custom 'package.module:function'",
+            )
+        _check_int("samples", self.samples, 1)
+        _check_int("seed", self.seed, 0)
+        _check_int("chunk_size", self.chunk_size, 1, 100_000)
+        if not (isinstance(self.friction, int | float) and 0.0 <= self.friction < 10.0):
+            raise ParameterError("friction", self.friction, "a number in [0, 10)")
+        if not isinstance(self.objects, str) or not self.objects:
+            raise ParameterError("objects", self.objects, "object counts like 'cylinder:10'")
+        if self.generator in ("kinematic", "refine") and self.scene == "bin":
+            raise ParameterError(
+                "generator", self.generator, "'dynamic' for bin scenes (clutter needs dynamics)"
+            )
+        # Frozen specs hold read-only views of their dicts' contents.
+        object.__setattr__(self, "hand", dict(self.hand))
+        object.__setattr__(self, "object_overrides", dict(self.object_overrides))
+
+    @property
+    def n_chunks(self) -> int:
+        """Number of part files: ceil(samples / chunk_size)."""
+        return -(-self.samples // self.chunk_size)
+
+    def chunk_range(self, chunk: int) -> range:
+        """Sample ids of chunk ``chunk``."""
+        start = chunk * self.chunk_size
+        return range(start, min(start + self.chunk_size, self.samples))
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON/TOML-able dict; :meth:`from_dict` inverts it."""
+        return asdict(self)
+
+    @property
+    def data_dict(self) -> dict[str, Any]:
+        """The fields that determine the data (not how it is chunked)."""
+        d = self.to_dict()
+        d.pop("chunk_size")
+        return d
+
+    @property
+    def digest(self) -> str:
+        """SHA-256 (hex, 16 chars) of the canonical JSON of the spec."""
+        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> TableSpec:
+        """Build a spec from a dict, naming any unknown key or wrong type."""
+        if not isinstance(data, dict):
+            raise ParameterError("config", data, "a table of settings")
+        known = {f.name for f in fields(cls)}
+        for key in data:
+            if key not in known:
+                raise ParameterError("config key", key, f"one of {', '.join(sorted(known))}")
+        kwargs = dict(data)
+        if "sampler" in kwargs:
+            sampler = kwargs["sampler"]
+            if isinstance(sampler, SamplerSpec):
+                pass
+            elif isinstance(sampler, dict):
+                sknown = {f.name for f in fields(SamplerSpec)}
+                for key in sampler:
+                    if key not in sknown:
+                        raise ParameterError(
+                            "config key", f"sampler.{key}", f"one of {', '.join(sorted(sknown))}"
+                        )
+                kwargs["sampler"] = SamplerSpec(**sampler)
+            else:
+                raise ParameterError("sampler", sampler, "a table of sampler settings")
+        types = {
+            "objects": str,
+            "scene": str,
+            "generator": str,
+            "samples": int,
+            "seed": int,
+            "chunk_size": int,
+            "hand": dict,
+            "friction": (int, float),
+            "object_overrides": dict,
+        }
+        for key, typ in types.items():
+            if key in kwargs and (
+                not isinstance(kwargs[key], typ) or isinstance(kwargs[key], bool)
+            ):
+                raise ParameterError(key, kwargs[key], f"a value of type {_type_name(typ)}")
+        return cls(**kwargs)
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> TableSpec:
+        """Read a spec from a TOML file (the keys of :meth:`to_dict`)."""
+        p = Path(path)
+        try:
+            data = tomllib.loads(p.read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise ParameterError("config", str(p), "an existing TOML file") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise SimpleHandsError(f"config={str(p)!r} is not valid TOML: {exc}") from None
+        return cls.from_dict(data)
+
+    def with_overrides(self, **overrides: Any) -> TableSpec:
+        """A copy with the given fields replaced (``None`` values are ignored)."""
+        given = {k: v for k, v in overrides.items() if v is not None}
+        return replace(self, **given)
+
+
+def _is_import_path(text: str) -> bool:
+    """``package.module:function``, the form of a custom generator."""
+    module, sep, attr = text.partition(":")
+    return bool(sep) and all(p.isidentifier() for p in module.split(".")) and attr.isidentifier()
+
+
+def _check_int(name: str, value: Any, low: int, high: int | None = None) -> None:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ParameterError(name, value, "an integer")
+    if value < low or (high is not None and value > high):
+        allowed = f"an integer >= {low}" if high is None else f"an integer in [{low}, {high}]"
+        raise ParameterError(name, value, allowed)
+
+
+def _type_name(typ: type | tuple[type, ...]) -> str:
+    if isinstance(typ, tuple):
+        return " or ".join(t.__name__ for t in typ)
+    return typ.__name__
