@@ -112,3 +112,17 @@ def test_resume_builds_only_missing_parts(tmp_path: Path) -> None:
     assert all((out / n).stat().st_mtime_ns == t for n, t in kept.items())
     again, _ = load(out)
     assert data(again).equals(data(full))
+
+
+def test_other_readers_read_the_folder_as_it_is(tmp_path: Path) -> None:
+    out = tmp_path / "t"
+    build_table(spec(), out, workers=0, progress=False)
+    table, _ = load(out)
+    ids = sorted(table.column("sample_id").to_pylist())
+    pd = pytest.importorskip("pandas")
+    assert sorted(pd.read_parquet(out)["sample_id"].tolist()) == ids
+    pl = pytest.importorskip("polars")
+    assert sorted(pl.scan_parquet(out).collect()["sample_id"].to_list()) == ids
+    duckdb = pytest.importorskip("duckdb")
+    rows = duckdb.sql(f"SELECT sample_id FROM read_parquet('{out}/*.parquet')").fetchall()
+    assert sorted(r[0] for r in rows) == ids

@@ -1,0 +1,73 @@
+"""Localizer queries: KD-tree against the brute-force scan, measured in one run.
+
+Targets (issue 5): one query under 1 ms, 10^4 queries in a batch under 100 ms,
+fitting on 10^5 rows under 10 s. Run: ``python benchmarks/bench_localize.py``.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import platform  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from simplehands.localize.knn import KDTreeClassifier  # noqa: E402
+
+
+def brute_force_proba(X: np.ndarray, labels: np.ndarray, Q: np.ndarray, k: int) -> np.ndarray:
+    """k nearest by a full scan of the table (argpartition), votes per class."""
+    out = np.zeros((Q.shape[0], labels.max() + 1))
+    for i, q in enumerate(Q):
+        d = np.einsum("ij,ij->i", X - q, X - q)
+        nearest = np.argpartition(d, k)[:k]
+        out[i] = np.bincount(labels[nearest], minlength=out.shape[1]) / k
+    return out
+
+
+def best(fn, repeat: int = 5) -> float:  # type: ignore[no-untyped-def]
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def main() -> None:
+    rng = np.random.default_rng(0)
+    n, d, k = 100_000, 4, 10
+    centers = rng.uniform(0, 1.5, size=(12, d))
+    labels = rng.integers(0, 12, size=n)
+    X = centers[labels] + 0.02 * rng.normal(size=(n, d))
+    t_fit = best(lambda: KDTreeClassifier(n_neighbors=k).fit(X, labels), repeat=3)
+    clf = KDTreeClassifier(n_neighbors=k).fit(X, labels)
+    q1 = X[:1] + 0.001
+    Q = X[rng.integers(0, n, size=10_000)] + 0.001
+    t_single_checked = best(lambda: clf.predict_proba(q1), repeat=200)
+    t_single_fast = best(lambda: clf.predict_proba_fast(q1), repeat=200)
+    t_batch = best(lambda: clf.predict_proba_fast(Q))
+    t_brute_single = best(lambda: brute_force_proba(X, labels, q1, k), repeat=20)
+    t_brute_batch = best(lambda: brute_force_proba(X, labels, Q[:200], k), repeat=2) * 50
+    agree = np.argmax(clf.predict_proba_fast(Q[:200]), 1) == np.argmax(
+        brute_force_proba(X, labels, Q[:200], k), 1
+    )
+    print(f"machine: {platform.machine()} {platform.processor() or ''} cpus={os.cpu_count()}")
+    print(f"table: {n} rows x {d} encoder features, k={k}")
+    print(f"fit (build KD-tree)          {t_fit * 1e3:9.1f} ms   (target < 10 s)")
+    print(f"single query, checked        {t_single_checked * 1e6:9.1f} us   (target < 1 ms)")
+    print(f"single query, fast path      {t_single_fast * 1e6:9.1f} us")
+    print(f"single query, brute force    {t_brute_single * 1e6:9.1f} us   "
+          f"ratio {t_brute_single / t_single_fast:6.1f}x")
+    print(f"10^4 batch                   {t_batch * 1e3:9.1f} ms   (target < 100 ms)")
+    print(f"10^4 batch, brute force      {t_brute_batch * 1e3:9.1f} ms   "
+          f"ratio {t_brute_batch / t_batch:6.1f}x  (extrapolated from 200)")
+    print(f"agreement with brute force on 200 queries: {agree.mean():.3f}")
+
+
+if __name__ == "__main__":
+    main()
