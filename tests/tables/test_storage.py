@@ -126,3 +126,10 @@ def test_other_readers_read_the_folder_as_it_is(tmp_path: Path) -> None:
     duckdb = pytest.importorskip("duckdb")
     rows = duckdb.sql(f"SELECT sample_id FROM read_parquet('{out}/*.parquet')").fetchall()
     assert sorted(r[0] for r in rows) == ids
+
+
+def test_example_configs_are_valid() -> None:
+    examples = sorted((Path(__file__).parents[2] / "examples").glob("*.toml"))
+    assert examples
+    for path in examples:
+        TableSpec.from_toml(path)
