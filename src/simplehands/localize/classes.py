@@ -1,0 +1,114 @@
+"""Pose classes, found rather than hand-labelled (Sec. 3.3, Fig. 11b).
+
+The final poses of single-object grasps in a table cluster around the few stable
+poses of the object in the hand. Poses are compared modulo the object's symmetry:
+each orientation is first mapped to a canonical representative of its symmetry class
+(:func:`simplehands.geometry.poses.canonical_quat`), then embedded as
+
+    f = [p / position_tol, vec(R_canonical) / (sqrt(2) * angle_tol)],
+
+in which one unit is one tolerance (||R_1 - R_2||_F = 2 sqrt(2) sin(theta / 2) ~
+sqrt(2) theta for small angles). DBSCAN (scikit-learn) groups dense regions and marks
+stragglers (unsettled grasps) as noise, class -1. Classes are numbered by size,
+largest first, so the labelling is deterministic.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from simplehands.geometry.poses import canonical_quat
+from simplehands.geometry.rotations import quat_to_matrix
+from simplehands.geometry.symmetry import SymmetryGroup
+
+
+@dataclass(frozen=True, slots=True)
+class PoseClasses:
+    """Pose classes of a set of final poses.
+
+    Attributes
+    ----------
+    labels : (n,) int
+        Class of every pose, -1 for noise.
+    representatives : (K, 7) float
+        For each class, the member pose closest to the class mean (hand frame, m).
+    sizes : (K,) int
+        Members per class.
+    """
+
+    labels: NDArray[np.int64]
+    representatives: NDArray[np.float64]
+    sizes: NDArray[np.int64]
+
+    @property
+    def n_classes(self) -> int:
+        """Number of classes K (noise excluded)."""
+        return int(self.sizes.shape[0])
+
+
+def pose_features(
+    poses: NDArray[np.float64],
+    symmetry: SymmetryGroup,
+    *,
+    position_tol: float,
+    angle_tol: float,
+) -> NDArray[np.float64]:
+    """Embed poses (n, 7) modulo symmetry so that one unit is one tolerance."""
+    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 7)
+    q = canonical_quat(poses[:, 3:], symmetry)
+    rot = quat_to_matrix(q).reshape(-1, 9)
+    return np.concatenate(
+        [poses[:, :3] / position_tol, rot / (np.sqrt(2.0) * angle_tol)], axis=1
+    )
+
+
+def find_pose_classes(
+    poses: NDArray[np.float64],
+    symmetry: SymmetryGroup,
+    *,
+    position_tol: float = 0.003,
+    angle_tol: float = np.deg2rad(10.0),
+    min_size: int = 5,
+) -> PoseClasses:
+    """Cluster final poses modulo symmetry.
+
+    Parameters
+    ----------
+    poses : (n, 7) float
+        Final poses [x, y, z, qw, qx, qy, qz] in the hand frame.
+    symmetry : SymmetryGroup
+        The object's symmetry group.
+    position_tol : float
+        Poses closer than this (m) ...
+    angle_tol : float
+        ... and this (rad) are neighbours (DBSCAN's radius is one such unit).
+    min_size : int
+        Neighbours a core pose needs; smaller groups are noise.
+
+    Returns
+    -------
+    PoseClasses
+    """
+    from sklearn.cluster import DBSCAN
+
+    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 7)
+    if poses.shape[0] == 0:
+        return PoseClasses(np.zeros(0, np.int64), np.zeros((0, 7)), np.zeros(0, np.int64))
+    feats = pose_features(poses, symmetry, position_tol=position_tol, angle_tol=angle_tol)
+    raw = DBSCAN(eps=1.0, min_samples=min_size).fit(feats).labels_
+    found = [c for c in np.unique(raw) if c >= 0]
+    # Largest first; ties broken by the smallest member index, so labels are stable.
+    order = sorted(found, key=lambda c: (-int(np.sum(raw == c)), int(np.argmax(raw == c))))
+    labels = np.full(poses.shape[0], -1, dtype=np.int64)
+    reps = np.zeros((len(order), 7))
+    sizes = np.zeros(len(order), dtype=np.int64)
+    for new, old in enumerate(order):
+        members = np.nonzero(raw == old)[0]
+        labels[members] = new
+        sizes[new] = members.size
+        centre = feats[members].mean(axis=0)
+        reps[new] = poses[members[np.argmin(np.linalg.norm(feats[members] - centre, axis=1))]]
+    return PoseClasses(labels, reps, sizes)

@@ -1,0 +1,405 @@
+"""From finger encoders to (how many held, which stable pose, where): Sec. 1.1, 3.3.
+
+A :class:`Localizer` is fitted on a grasp table. Three questions, each answered by
+nearest neighbours in encoder space (KD-trees):
+
+1. *Singulation*: 0, 1 or "2 or more" objects held (``count``).
+2. *Pose class*: for single-object grasps, which stable pose (classes found by
+   clustering the table's final poses modulo symmetry, :mod:`classes`; -1 means
+   "not a recognized pose").
+3. *Pose*: the mean pose, modulo symmetry, of the neighbours in that class.
+
+Every prediction carries a calibrated confidence — the probability, learned from
+out-of-fold predictions on the training table, that "one object in this pose class"
+is right — and an ambiguity flag where two pose classes share the neighbourhood. A
+prediction is *accepted* only if it is one object, a recognized class, not ambiguous,
+and confident beyond the threshold: the basis of abort-and-retry.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from simplehands._atomic import atomic_path
+from simplehands.errors import ParameterError, SimpleHandsError
+from simplehands.localize.calibration import ConfidenceMap
+from simplehands.localize.classes import find_pose_classes
+from simplehands.localize.knn import KDTreeClassifier
+from simplehands.localize.poses import mean_pose
+
+#: Count classes: 0, 1, and 2 meaning "two or more".
+COUNT_CLASSES = (0, 1, 2)
+FORMAT_VERSION = 1
+
+
+@dataclass(frozen=True, slots=True)
+class LocalizerSettings:
+    """Hyperparameters of a :class:`Localizer`.
+
+    Parameters
+    ----------
+    n_neighbors : int
+        Neighbours that vote, for the count and for the pose class.
+    threshold : float
+        Accept a prediction when its calibrated confidence is at least this.
+    ambiguity_share : float
+        Flag a prediction ambiguous when a second pose class holds at least this share
+        of the neighbours' votes.
+    use_actuator : bool
+        Use the actuator coordinate (which a real hand knows) as a feature too.
+    position_tol, angle_tol : float
+        Pose-class clustering tolerances (m, rad).
+    min_class_size : int
+        Smallest pose class (DBSCAN ``min_samples``).
+    calibration_folds : int
+        Folds of the out-of-fold predictions that calibrate the confidence.
+    seed : int
+        Seed of the fold assignment.
+    """
+
+    n_neighbors: int = 15
+    threshold: float = 0.9
+    ambiguity_share: float = 0.25
+    use_actuator: bool = True
+    position_tol: float = 0.003
+    angle_tol: float = math.radians(10.0)
+    min_class_size: int = 5
+    calibration_folds: int = 5
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.n_neighbors, int) and self.n_neighbors >= 1):
+            raise ParameterError("n_neighbors", self.n_neighbors, "an integer >= 1")
+        for name in ("threshold", "ambiguity_share"):
+            v = getattr(self, name)
+            if not (isinstance(v, int | float) and 0.0 <= v <= 1.0):
+                raise ParameterError(name, v, "a number in [0, 1]")
+        if not (isinstance(self.calibration_folds, int) and self.calibration_folds >= 2):
+            raise ParameterError("calibration_folds", self.calibration_folds, "an integer >= 2")
+
+
+@dataclass(frozen=True, slots=True)
+class Localization:
+    """Predictions for n grasps (arrays of length n).
+
+    Attributes
+    ----------
+    count : (n,) int
+        0, 1 or 2 (= two or more) objects held.
+    count_confidence : (n,) float
+        Calibrated probability that ``count`` is right.
+    pose_class : (n,) int
+        Predicted pose class, -1 when not one object or not a recognized pose.
+    confidence : (n,) float
+        Calibrated probability that "one object, in ``pose_class``" is right.
+    ambiguous : (n,) bool
+        Two pose classes overlap here.
+    accept : (n,) bool
+        One object, a recognized class, not ambiguous, confidence >= threshold.
+    pose : (n, 7) float
+        Estimated pose in the hand frame (canonical modulo symmetry); NaN if none.
+    """
+
+    count: NDArray[np.int64]
+    count_confidence: NDArray[np.float64]
+    pose_class: NDArray[np.int64]
+    confidence: NDArray[np.float64]
+    ambiguous: NDArray[np.bool_]
+    accept: NDArray[np.bool_]
+    pose: NDArray[np.float64]
+
+    def row(self, i: int) -> dict[str, Any]:
+        """One prediction as a JSON-able dict."""
+        return {
+            "count": int(self.count[i]),
+            "count_confidence": float(self.count_confidence[i]),
+            "pose_class": int(self.pose_class[i]),
+            "confidence": float(self.confidence[i]),
+            "ambiguous": bool(self.ambiguous[i]),
+            "accept": bool(self.accept[i]),
+            "pose": [None if math.isnan(v) else float(v) for v in self.pose[i]],
+        }
+
+
+@dataclass
+class _Fitted:
+    features: NDArray[np.float64]
+    counts: NDArray[np.int64]
+    classes: NDArray[np.int64]
+    poses: NDArray[np.float64]
+    representatives: NDArray[np.float64]
+    count_map: ConfidenceMap
+    accept_map: ConfidenceMap
+    count_clf: KDTreeClassifier = field(repr=False)
+    class_clf: KDTreeClassifier | None = field(repr=False)
+    single: NDArray[np.intp] = field(repr=False)
+
+
+class Localizer:
+    """Singulation, pose class and pose from finger encoders.
+
+    Parameters
+    ----------
+    settings : LocalizerSettings
+    symmetry : SymmetryGroup
+        The object's symmetry (poses are compared and averaged modulo it).
+    meta : dict
+        What the model was fitted on (hand digest, object, table spec); saved with it.
+    """
+
+    def __init__(
+        self, settings: LocalizerSettings, symmetry: Any, meta: dict[str, Any] | None = None
+    ) -> None:
+        self.settings = settings
+        self.symmetry = symmetry
+        self.meta = dict(meta or {})
+        self._fit: _Fitted | None = None
+
+    # ------------------------------------------------------------------ fitting
+    def fit(
+        self, features: ArrayLike, n_held: ArrayLike, final_poses: ArrayLike
+    ) -> Localizer:
+        """Fit on a table's features (n, d), held counts (n,) and final poses (n, 7).
+
+        ``final_poses`` rows of grasps that did not hold exactly one object are
+        ignored (may be NaN).
+        """
+        X = _check_features(features)
+        counts = np.minimum(np.asarray(n_held, dtype=np.int64), 2)
+        poses = np.asarray(final_poses, dtype=np.float64).reshape(-1, 7)
+        if counts.shape[0] != X.shape[0] or poses.shape[0] != X.shape[0]:
+            raise SimpleHandsError("features, n_held and final_poses must have equal lengths")
+        s = self.settings
+        single = np.nonzero(counts == 1)[0]
+        found = find_pose_classes(
+            poses[single],
+            self.symmetry,
+            position_tol=s.position_tol,
+            angle_tol=s.angle_tol,
+            min_size=s.min_class_size,
+        )
+        classes = np.full(X.shape[0], -1, dtype=np.int64)
+        classes[single] = found.labels
+        raw_c, ok_c, raw_a, ok_a = self._out_of_fold(X, counts, classes)
+        count_clf, class_clf = self._classifiers(X, counts, classes, single)
+        self._fit = _Fitted(
+            features=X,
+            counts=counts,
+            classes=classes,
+            poses=poses,
+            representatives=found.representatives,
+            count_map=ConfidenceMap.fit(raw_c, ok_c),
+            accept_map=ConfidenceMap.fit(raw_a, ok_a),
+            count_clf=count_clf,
+            class_clf=class_clf,
+            single=single,
+        )
+        return self
+
+    def _classifiers(
+        self,
+        X: NDArray[np.float64],
+        counts: NDArray[np.int64],
+        classes: NDArray[np.int64],
+        single: NDArray[np.intp],
+    ) -> tuple[KDTreeClassifier, KDTreeClassifier | None]:
+        k = self.settings.n_neighbors
+        count_clf = KDTreeClassifier(n_neighbors=k).fit(X, counts)
+        class_clf = None
+        if single.size:
+            class_clf = KDTreeClassifier(n_neighbors=k).fit(X[single], classes[single])
+        return count_clf, class_clf
+
+    def _out_of_fold(
+        self, X: NDArray[np.float64], counts: NDArray[np.int64], classes: NDArray[np.int64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.float64], NDArray[np.bool_]]:
+        n = X.shape[0]
+        folds = np.random.default_rng(self.settings.seed).permutation(n) % min(
+            self.settings.calibration_folds, max(n, 2)
+        )
+        raw_c = np.zeros(n)
+        ok_c = np.zeros(n, dtype=bool)
+        raw_a = np.zeros(n)
+        ok_a = np.zeros(n, dtype=bool)
+        for f in np.unique(folds):
+            test = folds == f
+            train = ~test
+            if not np.any(train):
+                continue
+            single = np.nonzero(train & (counts == 1))[0]
+            cc, pc = self._classifiers(X, counts, classes, single)
+            pred = self._raw_predict(X[test], cc, pc)
+            raw_c[test] = pred["count_share"]
+            ok_c[test] = pred["count"] == counts[test]
+            raw_a[test] = pred["accept_raw"]
+            ok_a[test] = (
+                (counts[test] == 1) & (pred["pose_class"] == classes[test]) & (classes[test] >= 0)
+            )
+        return raw_c, ok_c, raw_a, ok_a
+
+    def _raw_predict(
+        self, X: NDArray[np.float64], count_clf: KDTreeClassifier, class_clf: KDTreeClassifier | None
+    ) -> dict[str, NDArray[Any]]:
+        p_count = np.zeros((X.shape[0], 3))
+        p_count[:, count_clf.classes_] = count_clf.predict_proba_fast(X)
+        count = np.argmax(p_count, axis=1)
+        pose_class = np.full(X.shape[0], -1, dtype=np.int64)
+        share = np.zeros(X.shape[0])
+        second = np.zeros(X.shape[0])
+        if class_clf is not None:
+            p = class_clf.predict_proba_fast(X)
+            labels = class_clf.classes_
+            best = np.argmax(p, axis=1)
+            pose_class = labels[best].astype(np.int64)
+            share = p[np.arange(X.shape[0]), best]
+            real = np.where(labels[None, :] >= 0, p, 0.0)
+            real[np.arange(X.shape[0]), best] = 0.0
+            second = real.max(axis=1) if real.shape[1] else second
+        pose_class = np.where(count == 1, pose_class, -1)
+        return {
+            "count": count,
+            "count_share": p_count[np.arange(X.shape[0]), count],
+            "pose_class": pose_class,
+            "accept_raw": p_count[:, 1] * share * (pose_class >= 0),
+            "second_share": second,
+        }
+
+    # --------------------------------------------------------------- prediction
+    @property
+    def n_features(self) -> int:
+        """Features d a query must have."""
+        return int(self._fitted.features.shape[1])
+
+    @property
+    def n_classes(self) -> int:
+        """Pose classes found."""
+        return int(self._fitted.representatives.shape[0])
+
+    @property
+    def representatives(self) -> NDArray[np.float64]:
+        """(K, 7) float: the representative pose of each class."""
+        return self._fitted.representatives
+
+    @property
+    def _fitted(self) -> _Fitted:
+        if self._fit is None:
+            raise SimpleHandsError("the localizer is not fitted")
+        return self._fit
+
+    def predict(self, features: ArrayLike) -> Localization:
+        """Localize grasps from their features (n, d) (encoders [+ actuator], rad)."""
+        fit = self._fitted
+        X = _check_features(features, self.n_features)
+        raw = self._raw_predict(X, fit.count_clf, fit.class_clf)
+        ambiguous = (raw["pose_class"] >= 0) & (
+            raw["second_share"] >= self.settings.ambiguity_share
+        )
+        confidence = fit.accept_map(raw["accept_raw"])
+        accept = (
+            (raw["count"] == 1)
+            & (raw["pose_class"] >= 0)
+            & ~ambiguous
+            & (confidence >= self.settings.threshold)
+        )
+        pose = np.full((X.shape[0], 7), np.nan)
+        if fit.class_clf is not None:
+            k = min(self.settings.n_neighbors, fit.single.size)
+            _, idx = fit.class_clf.tree_.query(X, k=k)
+            idx = idx.reshape(X.shape[0], -1)
+            for i in np.nonzero(raw["pose_class"] >= 0)[0]:
+                members = fit.single[idx[i]]
+                members = members[fit.classes[members] == raw["pose_class"][i]]
+                pose[i] = mean_pose(fit.poses[members], self.symmetry)
+        return Localization(
+            count=raw["count"].astype(np.int64),
+            count_confidence=fit.count_map(raw["count_share"]),
+            pose_class=raw["pose_class"],
+            confidence=confidence,
+            ambiguous=ambiguous,
+            accept=accept,
+            pose=pose,
+        )
+
+    # ------------------------------------------------------------ persistence
+    def save(self, path: str | Path) -> Path:
+        """Save as one ``.npz`` of arrays plus JSON settings (no pickle)."""
+        fit = self._fitted
+        settings = {
+            "format_version": FORMAT_VERSION,
+            "settings": asdict(self.settings),
+            "meta": self.meta,
+        }
+        final = Path(path)
+        with atomic_path(final) as tmp, open(tmp, "wb") as fh:
+            np.savez_compressed(
+                fh,
+                features=fit.features,
+                counts=fit.counts,
+                classes=fit.classes,
+                poses=fit.poses,
+                representatives=fit.representatives,
+                count_map_x=fit.count_map.x,
+                count_map_y=fit.count_map.y,
+                accept_map_x=fit.accept_map.x,
+                accept_map_y=fit.accept_map.y,
+                settings_json=np.frombuffer(json.dumps(settings).encode(), dtype=np.uint8),
+            )
+        return final
+
+    @classmethod
+    def load(cls, path: str | Path, symmetry_from_meta: Any) -> Localizer:
+        """Load a saved model; ``symmetry_from_meta(meta)`` rebuilds the symmetry group."""
+        p = Path(path)
+        try:
+            with np.load(p, allow_pickle=False) as data:
+                arrays = {k: data[k] for k in data.files}
+        except (OSError, ValueError) as exc:
+            raise SimpleHandsError(f"model={str(p)!r} is not a simplehands model: {exc}") from None
+        if "settings_json" not in arrays:
+            raise SimpleHandsError(f"model={str(p)!r} is not a simplehands model")
+        doc = json.loads(arrays["settings_json"].tobytes().decode())
+        if doc.get("format_version") != FORMAT_VERSION:
+            raise SimpleHandsError(
+                f"model={str(p)!r} has format {doc.get('format_version')}, expected "
+                f"{FORMAT_VERSION}"
+            )
+        meta = doc["meta"]
+        model = cls(LocalizerSettings(**doc["settings"]), symmetry_from_meta(meta), meta)
+        X, counts, classes = arrays["features"], arrays["counts"], arrays["classes"]
+        single = np.nonzero(counts == 1)[0]
+        count_clf, class_clf = model._classifiers(X, counts, classes, single)
+        model._fit = _Fitted(
+            features=X,
+            counts=counts,
+            classes=classes,
+            poses=arrays["poses"],
+            representatives=arrays["representatives"],
+            count_map=ConfidenceMap(arrays["count_map_x"], arrays["count_map_y"]),
+            accept_map=ConfidenceMap(arrays["accept_map_x"], arrays["accept_map_y"]),
+            count_clf=count_clf,
+            class_clf=class_clf,
+            single=single,
+        )
+        return model
+
+
+def _check_features(features: ArrayLike, n_features: int | None = None) -> NDArray[np.float64]:
+    X = np.asarray(features, dtype=np.float64)
+    if X.ndim == 1:
+        X = X[None, :]
+    if X.ndim != 2 or X.shape[0] == 0:
+        raise ParameterError("encoders", f"shape {X.shape}", "an (n, d) array with n >= 1")
+    if n_features is not None and X.shape[1] != n_features:
+        raise ParameterError(
+            "encoders", f"{X.shape[1]} values", f"{n_features} values (what the model was fitted on)"
+        )
+    if not np.all(np.isfinite(X)):
+        raise ParameterError("encoders", "NaN or inf", "finite angles in rad")
+    return X
