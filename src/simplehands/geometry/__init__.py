@@ -15,6 +15,15 @@ from simplehands.geometry.objects import (
     object_from_dict,
 )
 from simplehands.geometry.polygon import ConvexPolygon
+from simplehands.geometry.poses import (
+    canonical_pose,
+    canonical_quat,
+    make_pose,
+    pose_compose,
+    pose_error,
+    pose_invert,
+    rotation_distance,
+)
 from simplehands.geometry.shapes import Shape
 from simplehands.geometry.symmetry import SymmetryGroup, box_symmetry, prism_symmetry
 
@@ -30,8 +39,15 @@ __all__ = [
     "Sphere",
     "SymmetryGroup",
     "box_symmetry",
+    "canonical_pose",
+    "canonical_quat",
     "make_object",
+    "make_pose",
     "object_from_dict",
     "parse_object_counts",
+    "pose_compose",
+    "pose_error",
+    "pose_invert",
     "prism_symmetry",
+    "rotation_distance",
 ]
