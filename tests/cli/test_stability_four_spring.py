@@ -107,3 +107,16 @@ def test_bad_input_exit_status_in_a_subprocess(tmp_path: Path) -> None:
     assert proc.returncode == 2
     assert proc.stderr.startswith("simplehands: error: --radius=")
     assert proc.stderr.count("\n") == 1
+
+
+def test_help_imports_no_science_stack() -> None:
+    code = (
+        "import sys\n"
+        "from click.testing import CliRunner\n"
+        "from simplehands.cli.main import cli\n"
+        "r = CliRunner().invoke(cli, ['stability', 'four-spring', '--help'])\n"
+        "assert r.exit_code == 0, r.output\n"
+        "print(','.join(m for m in ('numpy', 'scipy', 'matplotlib') if m in sys.modules))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert proc.stdout.strip() == ""

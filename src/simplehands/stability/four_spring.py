@@ -192,14 +192,20 @@ def solve_bounds(
     pick = np.take_along_axis
     energy = pick(energy_s, best[..., None], -1)[..., 0]
     near = violation <= KKT_TOL
-    assert np.all(np.any(near, axis=-1)), "no contact subset satisfies the KKT conditions"
+    # Explicit raises rather than `assert`, which `python -O` would strip.
+    if not np.all(np.any(near, axis=-1)):
+        raise AssertionError("no contact subset satisfies the KKT conditions")
     spread = np.where(near, np.abs(energy_s - energy[..., None]), 0.0)
-    assert np.all(spread <= KKT_TOL * max(kf, km)), "KKT subsets disagree on the energy"
+    if not np.all(spread <= KKT_TOL * max(kf, km)):
+        raise AssertionError("contact subsets satisfying the KKT conditions disagree")
     phi_star = pick(phi, best[..., None], -1)[..., 0]
     contact = m[best]
     theta = np.where(contact, b, phi_star[..., None])
     force = np.where(contact, kf * (phi_star[..., None] - b), 0.0)
-    return Equilibrium(energy, theta, phi_star, contact, force, b)
+    out = (np.asarray(energy), theta, np.asarray(phi_star), contact, force, b.copy())
+    for arr in out:
+        arr.setflags(write=False)  # a frozen result holds read-only arrays
+    return Equilibrium(*out)
 
 
 def equilibrium(hand: FourSpringHand, xy: ArrayLike) -> Equilibrium:
