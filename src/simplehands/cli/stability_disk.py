@@ -77,9 +77,10 @@ def disk(fingers: int, radius: float, stiffness: float, plot: Path | None, as_js
         from simplehands._atomic import save_figure_atomic
         from simplehands.plots.disk import plot_potential_surface
 
-        t = np.linspace(-radius, radius, 81)
-        x, y = np.meshgrid(t, t)
-        u = np.where(np.hypot(x, y) <= radius, potential(grasp, np.stack([x, y], -1)), np.nan)
+        # Polar grid over the closed disk |p| <= a, where every finger touches.
+        rho, beta = np.meshgrid(np.linspace(0.0, radius, 41), np.linspace(0.0, 2 * np.pi, 82))
+        x, y = rho * np.cos(beta), rho * np.sin(beta)
+        u = potential(grasp, np.stack([x, y], -1))
         top = max(rng_.potential_max, 1e-300) * 1.25
         fig = plot_potential_surface(
             x, y, u, title=f"disk, {n} fingers, a = {radius:g}", zlim=(0.0, top)

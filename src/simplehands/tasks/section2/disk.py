@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-#: Grid points per side of the Fig. 4 surfaces.
-GRID = 81
+#: Radial samples of the Fig. 4 surfaces (twice as many angles).
+GRID = 41
 
 
 def reproduce(out_dir: Path, *, radius: float = 1.0, stiffness: float = 1.0) -> dict[str, Any]:
@@ -33,10 +33,12 @@ def reproduce(out_dir: Path, *, radius: float = 1.0, stiffness: float = 1.0) -> 
     )
 
     out = Path(out_dir)
-    t = np.linspace(-radius, radius, GRID)
-    x, y = np.meshgrid(t, t)
+    # A polar grid over the closed disk |p| <= a, the region where every finger touches,
+    # so the surfaces end on a clean rim.
+    rho, beta = np.meshgrid(np.linspace(0.0, radius, GRID), np.linspace(0.0, 2.0 * np.pi, 2 * GRID))
+    x, y = rho * np.cos(beta), rho * np.sin(beta)
     xy = np.stack([x, y], axis=-1)
-    inside = np.hypot(x, y) <= radius
+    inside = np.ones(x.shape, dtype=bool)
     result: dict[str, Any] = {"radius": radius, "stiffness": stiffness}
     surfaces = []
     for name, n in (("two_fingers", 2), ("four_fingers", 4)):
