@@ -213,3 +213,17 @@ def test_validation() -> None:
         FourSpringHand.equally_spaced(0.5, motor_offset=math.inf)
     with pytest.raises(ParameterError, match="fingers"):
         FourSpringHand(0.5, FingerLayout.equally_spaced(17))
+
+
+@pytest.mark.parametrize("phi0", [2.7, 0.5, 0.7])
+def test_degenerate_ties_are_resolved(phi0: float) -> None:
+    # phi0 = 2.7 puts phi_{finger 0} = (10 * 0.5 + 2.7) / 11 = 0.7 exactly on the other
+    # fingers' bounds; phi0 = 0.5 or 0.7 puts a free actuator on a bound. Round-off
+    # may then make zero or two subsets strictly KKT; the result must still be the
+    # minimum.
+    b = np.array([0.5, 0.7, 0.7])
+    eq = solve_bounds(b, 10.0, 1.0, phi0)
+    e_ref, z = reference_solve(b, 10.0, 1.0, phi0)
+    assert float(eq.energy) == pytest.approx(e_ref, abs=ENERGY_TOL)
+    np.testing.assert_allclose(eq.theta, z[:3], atol=ANGLE_TOL)
+    assert np.all(eq.force >= 0.0)
