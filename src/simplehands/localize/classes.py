@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from simplehands.geometry.poses import canonical_quat
+from simplehands.geometry.poses import canonical_quat, pose_error
 from simplehands.geometry.rotations import quat_to_matrix
 from simplehands.geometry.symmetry import SymmetryGroup
 
@@ -60,9 +60,43 @@ def pose_features(
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 7)
     q = canonical_quat(poses[:, 3:], symmetry)
     rot = quat_to_matrix(q).reshape(-1, 9)
-    return np.concatenate(
-        [poses[:, :3] / position_tol, rot / (np.sqrt(2.0) * angle_tol)], axis=1
-    )
+    return np.concatenate([poses[:, :3] / position_tol, rot / (np.sqrt(2.0) * angle_tol)], axis=1)
+
+
+def _merge_split_classes(
+    raw: NDArray[np.int64],
+    poses: NDArray[np.float64],
+    feats: NDArray[np.float64],
+    symmetry: SymmetryGroup,
+    position_tol: float,
+    angle_tol: float,
+) -> NDArray[np.int64]:
+    """Join clusters that one pose class was split into by the canonical chart.
+
+    A canonical representative jumps where two symmetric images are equally close to
+    the identity, so a class lying across that seam is embedded as two clusters. Two
+    clusters are joined when some members of each are within the tolerances under the
+    true distance modulo symmetry (checked on each cluster's nearest members).
+    """
+    found = [int(c) for c in np.unique(raw) if c >= 0]
+    parent = {c: c for c in found}
+
+    def root(c: int) -> int:
+        while parent[c] != c:
+            c = parent[c]
+        return c
+
+    sample = {c: np.nonzero(raw == c)[0][:200] for c in found}
+    for i, a in enumerate(found):
+        for b in found[i + 1 :]:
+            pa, pb = poses[sample[a]], poses[sample[b]]
+            dist, ang = pose_error(pa[:, None, :], pb[None, :, :], symmetry)
+            if np.any((dist <= position_tol) & (ang <= angle_tol)):
+                parent[root(b)] = root(a)
+    out = raw.copy()
+    for c in found:
+        out[raw == c] = root(c)
+    return out
 
 
 def find_pose_classes(
@@ -99,6 +133,7 @@ def find_pose_classes(
         return PoseClasses(np.zeros(0, np.int64), np.zeros((0, 7)), np.zeros(0, np.int64))
     feats = pose_features(poses, symmetry, position_tol=position_tol, angle_tol=angle_tol)
     raw = DBSCAN(eps=1.0, min_samples=min_size).fit(feats).labels_
+    raw = _merge_split_classes(raw, poses, feats, symmetry, position_tol, angle_tol)
     found = [c for c in np.unique(raw) if c >= 0]
     # Largest first; ties broken by the smallest member index, so labels are stable.
     order = sorted(found, key=lambda c: (-int(np.sum(raw == c)), int(np.argmax(raw == c))))

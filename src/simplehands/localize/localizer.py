@@ -163,9 +163,7 @@ class Localizer:
         self._fit: _Fitted | None = None
 
     # ------------------------------------------------------------------ fitting
-    def fit(
-        self, features: ArrayLike, n_held: ArrayLike, final_poses: ArrayLike
-    ) -> Localizer:
+    def fit(self, features: ArrayLike, n_held: ArrayLike, final_poses: ArrayLike) -> Localizer:
         """Fit on a table's features (n, d), held counts (n,) and final poses (n, 7).
 
         ``final_poses`` rows of grasps that did not hold exactly one object are
@@ -245,7 +243,10 @@ class Localizer:
         return raw_c, ok_c, raw_a, ok_a
 
     def _raw_predict(
-        self, X: NDArray[np.float64], count_clf: KDTreeClassifier, class_clf: KDTreeClassifier | None
+        self,
+        X: NDArray[np.float64],
+        count_clf: KDTreeClassifier,
+        class_clf: KDTreeClassifier | None,
     ) -> dict[str, NDArray[Any]]:
         p_count = np.zeros((X.shape[0], 3))
         p_count[:, count_clf.classes_] = count_clf.predict_proba_fast(X)
@@ -398,7 +399,9 @@ def _check_features(features: ArrayLike, n_features: int | None = None) -> NDArr
         raise ParameterError("encoders", f"shape {X.shape}", "an (n, d) array with n >= 1")
     if n_features is not None and X.shape[1] != n_features:
         raise ParameterError(
-            "encoders", f"{X.shape[1]} values", f"{n_features} values (what the model was fitted on)"
+            "encoders",
+            f"{X.shape[1]} values",
+            f"{n_features} values (what the model was fitted on)",
         )
     if not np.all(np.isfinite(X)):
         raise ParameterError("encoders", "NaN or inf", "finite angles in rad")

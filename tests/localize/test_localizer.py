@@ -1,0 +1,116 @@
+"""The localizer on synthetic grasp tables whose truth is known by construction."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from simplehands.errors import ParameterError
+from simplehands.geometry.catalog import make_object
+from simplehands.geometry.poses import pose_error
+from simplehands.geometry.rotations import quat_from_axis_angle, quat_multiply
+from simplehands.localize.classes import find_pose_classes
+from simplehands.localize.localizer import Localizer, LocalizerSettings
+
+BOX = make_object("box")
+
+
+def synthetic_table(n: int, *, rng: np.random.Generator, overlap: bool = False):  # type: ignore[no-untyped-def]
+    """Grasps of a box: 0 held, 2 held, or 1 held in one of three stable poses.
+
+    Each outcome has its own encoder signature plus noise; with ``overlap`` classes 1
+    and 2 share the same signature, so they cannot be told apart from the encoders.
+    """
+    signatures = {
+        "empty": [1.4, 1.4, 1.4],
+        "two": [0.5, 0.6, 0.5],
+        0: [0.9, 0.9, 0.9],
+        1: [0.8, 1.1, 0.9],
+        2: [0.8, 1.1, 0.9] if overlap else [1.1, 0.8, 0.9],
+    }
+    poses = {
+        0: np.array([0.0, 0.0, 0.01, 1.0, 0.0, 0.0, 0.0]),
+        1: np.array([0.004, 0.0, 0.015, *quat_from_axis_angle([1.0, 0, 0], np.pi / 2)]),
+        2: np.array([0.0, 0.004, 0.02, *quat_from_axis_angle([0, 1.0, 0], np.pi / 2)]),
+    }
+    kinds = rng.choice(["empty", "two", 0, 1, 2], size=n, p=[0.15, 0.15, 0.3, 0.2, 0.2])
+    enc = np.zeros((n, 3))
+    held = np.zeros(n, dtype=int)
+    final = np.full((n, 7), np.nan)
+    truth = np.full(n, -1)
+    for i, kind in enumerate(kinds):
+        key = kind if kind in ("empty", "two") else int(kind)
+        enc[i] = np.asarray(signatures[key]) + 0.01 * rng.normal(size=3)
+        if key == "empty":
+            continue
+        if key == "two":
+            held[i] = 2
+            continue
+        held[i] = 1
+        truth[i] = key
+        jitter = quat_from_axis_angle(rng.normal(size=3), 0.02 * rng.uniform())
+        q = quat_multiply(poses[key][3:], jitter)
+        final[i] = np.concatenate([poses[key][:3] + 0.0005 * rng.normal(size=3), q])
+    return enc, held, final, truth
+
+
+def test_pose_classes_are_found_modulo_symmetry() -> None:
+    rng = np.random.default_rng(0)
+    _, held, final, truth = synthetic_table(600, rng=rng)
+    single = held == 1
+    # Replace half the orientations by a symmetric equivalent (a box half-turn):
+    # the classes must not change.
+    flip = quat_from_axis_angle([0, 0, 1.0], np.pi)
+    final_sym = final.copy()
+    final_sym[single & (np.arange(600) % 2 == 0), 3:] = quat_multiply(
+        final[single & (np.arange(600) % 2 == 0), 3:], flip
+    )
+    found = find_pose_classes(final_sym[single], BOX.symmetry)
+    assert found.n_classes == 3
+    # Each found class is one true class.
+    for c in range(3):
+        assert len(set(truth[single][found.labels == c])) == 1
+
+
+def test_localizer_accuracy_calibration_and_round_trip(tmp_path: Path) -> None:
+    rng = np.random.default_rng(1)
+    enc, held, final, _ = synthetic_table(3000, rng=rng)
+    model = Localizer(LocalizerSettings(use_actuator=False), BOX.symmetry).fit(enc, held, final)
+    assert model.n_classes == 3
+    enc_t, held_t, final_t, _ = synthetic_table(1000, rng=rng)
+    pred = model.predict(enc_t)
+    assert np.mean(pred.count == np.minimum(held_t, 2)) > 0.99
+    accepted = pred.accept
+    assert accepted.mean() > 0.5
+    # Accepted predictions are right: one object, and the pose within tolerance.
+    assert np.all(held_t[accepted] == 1)
+    dist, ang = pose_error(pred.pose[accepted], final_t[accepted], BOX.symmetry)
+    assert np.percentile(dist, 95) < 0.003 and np.percentile(ang, 95) < np.radians(5)
+    saved = model.save(tmp_path / "model.npz")
+    again = Localizer.load(saved, lambda meta: BOX.symmetry).predict(enc_t)
+    np.testing.assert_array_equal(again.accept, pred.accept)
+    np.testing.assert_allclose(again.confidence, pred.confidence)
+
+
+def test_overlapping_classes_are_flagged_not_guessed() -> None:
+    rng = np.random.default_rng(2)
+    enc, held, final, _ = synthetic_table(3000, rng=rng, overlap=True)
+    model = Localizer(LocalizerSettings(use_actuator=False), BOX.symmetry).fit(enc, held, final)
+    enc_t, held_t, _, truth_t = synthetic_table(1000, rng=rng, overlap=True)
+    pred = model.predict(enc_t)
+    shared = (truth_t == 1) | (truth_t == 2)
+    assert pred.ambiguous[shared].mean() > 0.9
+    assert not np.any(pred.accept[shared])
+    assert pred.accept[truth_t == 0].mean() > 0.9
+
+
+def test_bad_queries() -> None:
+    rng = np.random.default_rng(3)
+    enc, held, final, _ = synthetic_table(300, rng=rng)
+    model = Localizer(LocalizerSettings(use_actuator=False), BOX.symmetry).fit(enc, held, final)
+    with pytest.raises(ParameterError, match="encoders"):
+        model.predict([0.1, 0.2])
+    with pytest.raises(ParameterError, match="NaN"):
+        model.predict([0.1, np.nan, 0.3])
