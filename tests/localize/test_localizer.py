@@ -98,7 +98,7 @@ def test_overlapping_classes_are_flagged_not_guessed() -> None:
     rng = np.random.default_rng(2)
     enc, held, final, _ = synthetic_table(3000, rng=rng, overlap=True)
     model = Localizer(LocalizerSettings(use_actuator=False), BOX.symmetry).fit(enc, held, final)
-    enc_t, held_t, _, truth_t = synthetic_table(1000, rng=rng, overlap=True)
+    enc_t, _, _, truth_t = synthetic_table(1000, rng=rng, overlap=True)
     pred = model.predict(enc_t)
     shared = (truth_t == 1) | (truth_t == 2)
     assert pred.ambiguous[shared].mean() > 0.9

@@ -16,6 +16,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "stability": ("simplehands.cli.stability:stability", "Analytic quasi-static models (Sec. 2)."),
     "sim": ("simplehands.cli.sim:sim", "MuJoCo simulation of blind grasps."),
     "table": ("simplehands.cli.table:table", "Grasp tables: build, info, plot (Sec. 3)."),
+    "localize": (
+        "simplehands.cli.localize:localize",
+        "Singulation and pose from finger encoders (Sec. 3.3).",
+    ),
     "figures": ("simplehands.cli.figures:figures", "Reproduce the paper's Figs. 4-9."),
     "demo": ("simplehands.cli.demo:demo", "Run the main job on the default configuration."),
 }

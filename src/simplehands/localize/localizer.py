@@ -406,3 +406,28 @@ def _check_features(features: ArrayLike, n_features: int | None = None) -> NDArr
     if not np.all(np.isfinite(X)):
         raise ParameterError("encoders", "NaN or inf", "finite angles in rad")
     return X
+
+
+def assign_classes(model: Localizer, poses: ArrayLike, *, radius: float = 2.0) -> NDArray[np.int64]:
+    """True pose class of poses (n, 7) by the nearest training pose (modulo symmetry).
+
+    A pose farther than ``radius`` tolerance units (see :mod:`classes`) from every
+    classified training pose is "not a recognized pose" (-1); NaN rows give -1.
+    """
+    from scipy.spatial import cKDTree
+
+    from simplehands.localize.classes import pose_features
+
+    fit = model._fitted
+    s = model.settings
+    p = np.asarray(poses, dtype=np.float64).reshape(-1, 7)
+    out = np.full(p.shape[0], -1, dtype=np.int64)
+    known = fit.single[fit.classes[fit.single] >= 0]
+    ok = np.all(np.isfinite(p), axis=1)
+    if known.size == 0 or not np.any(ok):
+        return out
+    kw = {"position_tol": s.position_tol, "angle_tol": s.angle_tol}
+    tree = cKDTree(pose_features(fit.poses[known], model.symmetry, **kw))
+    dist, idx = tree.query(pose_features(p[ok], model.symmetry, **kw), k=1)
+    out[ok] = np.where(dist <= radius, fit.classes[known][idx], -1)
+    return out

@@ -1,0 +1,211 @@
+"""The commands of ``simplehands localize``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+
+from simplehands.cli.output import emit, json_option
+
+settings_options = [
+    click.option(
+        "--neighbors", type=int, default=15, show_default=True, help="Neighbours that vote."
+    ),
+    click.option(
+        "--threshold",
+        type=float,
+        default=0.9,
+        show_default=True,
+        help="Accept when the calibrated confidence is at least this.",
+    ),
+]
+
+
+def _settings(neighbors: int, threshold: float) -> Any:
+    from simplehands.localize.localizer import LocalizerSettings
+
+    return LocalizerSettings(n_neighbors=neighbors, threshold=threshold)
+
+
+def _with(options: list[Any]) -> Any:
+    def wrap(fn: Any) -> Any:
+        for opt in reversed(options):
+            fn = opt(fn)
+        return fn
+
+    return wrap
+
+
+@click.command()
+@click.argument("table_dir", type=click.Path(path_type=Path))
+@click.option(
+    "--out",
+    "out_file",
+    required=True,
+    type=click.Path(path_type=Path),
+    help="Model file to write (.npz).",
+)
+@_with(settings_options)
+@json_option
+def fit(table_dir: Path, out_file: Path, neighbors: int, threshold: float, as_json: bool) -> None:
+    """Fit a localizer on the grasp table in TABLE_DIR and save it to OUT."""
+    from simplehands.localize.from_table import fit_table
+    from simplehands.tables.storage import load
+
+    table, spec = load(table_dir)
+    model = fit_table(table, spec, _settings(neighbors, threshold))
+    model.save(out_file)
+    result = {
+        "model": str(out_file),
+        "samples": int(model._fitted.features.shape[0]),
+        "pose_classes": model.n_classes,
+        "representatives": model.representatives,
+    }
+    emit(
+        result,
+        as_json,
+        summary=(
+            f"fitted on {result['samples']} grasps: {model.n_classes} pose classes; "
+            f"saved {out_file}"
+        ),
+    )
+
+
+@click.command()
+@click.argument("model_file", type=click.Path(path_type=Path))
+@click.option(
+    "--encoders",
+    type=float,
+    multiple=True,
+    required=True,
+    help="Encoder values, rad (repeat, or give them after the option).",
+)
+@click.option("--actuator", type=float, default=None, help="Actuator coordinate, rad.")
+@json_option
+def predict(
+    model_file: Path, encoders: tuple[float, ...], actuator: float | None, as_json: bool
+) -> None:
+    """Localize one grasp from its encoder values with the model in MODEL_FILE."""
+    from simplehands.errors import ParameterError
+    from simplehands.localize.from_table import load_model
+
+    model = load_model(model_file)
+    values = list(encoders)
+    if model.settings.use_actuator:
+        if actuator is None:
+            raise ParameterError(
+                "--actuator", None, "the actuator coordinate (rad): this model was fitted with it"
+            )
+        values.append(actuator)
+    n_enc = model.n_features - (1 if model.settings.use_actuator else 0)
+    if len(encoders) != n_enc:
+        raise ParameterError("--encoders", list(encoders), f"{n_enc} values (one per finger)")
+    row = model.predict([values]).row(0)
+    emit(row, as_json)
+
+
+@click.command(name="eval")
+@click.option("--train", "train_dir", required=True, type=click.Path(path_type=Path))
+@click.option("--test", "test_dir", required=True, type=click.Path(path_type=Path))
+@_with(settings_options)
+@click.option(
+    "--noise",
+    type=float,
+    default=0.0,
+    show_default=True,
+    help="Encoder noise std on the test table, rad.",
+)
+@click.option(
+    "--resolution",
+    type=float,
+    default=0.0,
+    show_default=True,
+    help="Encoder quantization step on the test table, rad.",
+)
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the noise.")
+@click.option(
+    "--plot",
+    "plot_dir",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="Folder for the evaluation figures.",
+)
+@json_option
+def eval_(
+    train_dir: Path,
+    test_dir: Path,
+    neighbors: int,
+    threshold: float,
+    noise: float,
+    resolution: float,
+    seed: int,
+    plot_dir: Path | None,
+    as_json: bool,
+) -> None:
+    """Fit on TRAIN, score on TEST (tables of different seeds)."""
+    import numpy as np
+
+    from simplehands.errors import check_nonnegative
+    from simplehands.localize.evaluate import evaluate
+    from simplehands.localize.from_table import check_same_hand, fit_table
+    from simplehands.tables.storage import load
+
+    check_nonnegative("--noise", noise)
+    check_nonnegative("--resolution", resolution)
+    train, spec = load(train_dir)
+    test, _ = load(test_dir)
+    model = fit_table(train, spec, _settings(neighbors, threshold))
+    check_same_hand(model, test)
+    result = evaluate(
+        model, test, noise=noise, resolution=resolution, rng=np.random.default_rng(seed)
+    )
+    if plot_dir is not None:
+        from simplehands.plots.localize import plot_evaluation
+
+        result["plots"] = plot_evaluation(result, plot_dir)
+    emit(result, as_json, summary=_eval_text(result))
+
+
+def _eval_text(r: dict[str, Any]) -> str:
+    def pct(x: float | None) -> str:
+        return "n/a" if x is None else f"{100 * x:.1f}%"
+
+    def num(x: float | None, unit: str) -> str:
+        return "n/a" if x is None else f"{x:.2f} {unit}"
+
+    return "\n".join(
+        [
+            f"test grasps: {r['samples']}  (threshold {r['threshold']:.2f})",
+            f"singulation accuracy: {pct(r['singulation_accuracy'])}",
+            f"pose-class accuracy (unflagged classes): {pct(r['pose_class_accuracy'])}",
+            f"accepted: {pct(r['coverage'])} of grasps, right {pct(r['accept_precision'])}",
+            f"pose error p50: {num(r['pose_error_mm_p50'], 'mm')}, "
+            f"{num(r['pose_error_deg_p50'], 'deg')}",
+            f"confusion (rows true 0/1/2+, columns predicted): {r['confusion']}",
+        ]
+    )
+
+
+@click.command()
+@click.argument("table_dir", type=click.Path(path_type=Path))
+@_with(settings_options)
+@json_option
+def ambiguity(table_dir: Path, neighbors: int, threshold: float, as_json: bool) -> None:
+    """Pose-class pairs of TABLE_DIR that overlap in encoder space, and how much."""
+    from simplehands.localize.ambiguity import class_overlaps
+    from simplehands.localize.from_table import fit_table
+    from simplehands.tables.storage import load
+
+    table, spec = load(table_dir)
+    model = fit_table(table, spec, _settings(neighbors, threshold))
+    pairs = class_overlaps(model)
+    result = {"pose_classes": model.n_classes, "pairs": pairs}
+    lines = [f"{model.n_classes} pose classes; overlapping pairs:"]
+    lines += [
+        f"  {p['classes'][0]} ~ {p['classes'][1]}: overlap {100 * p['overlap']:.1f}%"
+        f"{'  FLAGGED' if p['flagged'] else ''} (example sample {p['example']})"
+        for p in pairs
+    ] or ["  none"]
+    emit(result, as_json, summary="\n".join(lines))
