@@ -1,0 +1,270 @@
+"""Scenes: the hand, its objects and their surroundings, as one MJCF model.
+
+``table``
+    One object resting on a table (the floor plane), the hand palm-down above it,
+    reaching from above (Sec. 1.1).
+``palm``
+    The hand palm-up, the object resting on the palm at ``offset_xy`` from its centre,
+    the fingers closing on it: the setting of the analysis of Sec. 2.
+``bin``
+    A walled bin; its objects are dropped at random (seeded, at episode start) and
+    settled before the grasp (Figs. 2-3).
+
+A scene is a frozen spec; :func:`scene_mjcf` turns (hand, scene) into the exact XML an
+episode compiles and runs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from simplehands.errors import ParameterError, check_nonnegative, check_positive
+from simplehands.hands.mjcf import hand_mjcf
+from simplehands.hands.simple_hand import SimpleHandSpec
+from simplehands.sim.objects_mjcf import lowest_point, object_mjcf
+
+SCENE_KINDS = ("table", "palm", "bin")
+
+#: Palm-down: the hand frame turned half a turn about world x (hand z = world -z).
+PALM_DOWN = (0.0, 1.0, 0.0, 0.0)
+PALM_UP = (1.0, 0.0, 0.0, 0.0)
+#: Height of the palm in the palm scene (m): well above the floor, so an object that
+#: falls off lands far from the hand.
+PALM_SCENE_HEIGHT = 0.4
+#: Clearance between the open fingertips and the highest object at the start (m).
+START_CLEARANCE = 0.01
+
+
+@dataclass(frozen=True, slots=True)
+class SceneSpec:
+    """Where the hand meets its objects.
+
+    Parameters
+    ----------
+    kind : str
+        ``table``, ``palm`` or ``bin``.
+    objects : tuple of (object, int)
+        Objects from ``simplehands.geometry`` and how many of each (as returned by
+        ``parse_object_counts``); ``table`` and ``palm`` take exactly one object.
+    offset_xy : (2,) float, m
+        ``palm``: the object's start on the palm, in the hand frame. ``table``: the
+        object's position relative to the point under the hand's axis.
+    object_quat : (4,) float, wxyz
+        Initial orientation of the single object (world frame for ``table``, hand
+        frame for ``palm``).
+    friction : float
+        Friction of the objects, table and bin (the hand's own is in the hand spec).
+    timestep : float, s
+        MuJoCo step.
+    bin_half_width, bin_wall_height : float, m
+        Inner half-width and wall height of the square bin.
+    """
+
+    kind: str = "table"
+    objects: tuple[tuple[Any, int], ...] = ()
+    offset_xy: tuple[float, float] = (0.0, 0.0)
+    object_quat: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
+    friction: float = 0.0  # (paper) low friction everywhere
+    timestep: float = 0.002  # (tuned) FACTS.md: 2 ms steps for this hand
+    bin_half_width: float = 0.1  # (real) a 20 cm tote
+    bin_wall_height: float = 0.06  # (real)
+    _names: tuple[str, ...] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.kind not in SCENE_KINDS:
+            raise ParameterError("scene", self.kind, f"one of {', '.join(SCENE_KINDS)}")
+        objects = tuple((o, int(n)) for o, n in self.objects)
+        if any(n < 1 for _, n in objects):
+            raise ParameterError("objects", self.objects, "a count >= 1 for every object")
+        total = sum(n for _, n in objects)
+        if self.kind in ("table", "palm") and total != 1:
+            raise ParameterError(
+                "objects", total, f"exactly one object in the {self.kind} scene"
+            )
+        if self.kind == "bin" and not 1 <= total <= 40:
+            raise ParameterError("objects", total, "1 to 40 objects in the bin")
+        object.__setattr__(self, "objects", objects)
+        off = tuple(float(v) for v in self.offset_xy)
+        if len(off) != 2 or not all(np.isfinite(off)):
+            raise ParameterError("offset_xy", self.offset_xy, "two finite numbers (m)")
+        object.__setattr__(self, "offset_xy", off)
+        q = np.asarray(self.object_quat, dtype=np.float64)
+        if q.shape != (4,) or not np.all(np.isfinite(q)) or np.linalg.norm(q) < 1e-9:
+            raise ParameterError("object_quat", self.object_quat, "a non-zero quaternion wxyz")
+        object.__setattr__(self, "object_quat", tuple(float(v) for v in q / np.linalg.norm(q)))
+        object.__setattr__(self, "friction", check_nonnegative("friction", self.friction))
+        object.__setattr__(self, "timestep", check_positive("timestep", self.timestep))
+        if self.timestep > 0.01:
+            raise ParameterError("timestep", self.timestep, "a step of at most 0.01 s")
+        check_positive("bin_half_width", self.bin_half_width)
+        check_positive("bin_wall_height", self.bin_wall_height)
+        names = tuple(f"obj_{k}" for k in range(total))
+        object.__setattr__(self, "_names", names)
+
+    @property
+    def object_names(self) -> tuple[str, ...]:
+        """Body names of the objects, ``obj_0`` ... in the order of ``objects``."""
+        return self._names
+
+    def object_list(self) -> tuple[Any, ...]:
+        """Every object instance, repeated by its count, in body order."""
+        return tuple(o for o, n in self.objects for _ in range(n))
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-type description (objects via their own ``to_dict``)."""
+        return {
+            "kind": self.kind,
+            "objects": [
+                {"object": o.to_dict() if hasattr(o, "to_dict") else str(o), "count": n}
+                for o, n in self.objects
+            ],
+            "offset_xy": list(self.offset_xy),
+            "object_quat": list(self.object_quat),
+            "friction": self.friction,
+            "timestep": self.timestep,
+            "bin_half_width": self.bin_half_width,
+            "bin_wall_height": self.bin_wall_height,
+        }
+
+
+@dataclass(frozen=True, slots=True)
+class SceneLayout:
+    """What an episode needs to know about a built scene (besides the model)."""
+
+    xml: str
+    palm_down: bool
+    mount: tuple[float, float, float]
+    object_names: tuple[str, ...]
+    floor_geoms: tuple[str, ...]
+
+
+def _f(x: float) -> str:
+    return repr(float(x))
+
+
+def _start_height(hand: SimpleHandSpec, top: float) -> float:
+    """Palm height that puts the open fingertips START_CLEARANCE above ``top``."""
+    tip_drop = hand.finger_length * max(np.cos(hand.open_angle), 0.0) + hand.finger_radius
+    return float(top + tip_drop + START_CLEARANCE)
+
+
+def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
+    """The exact MJCF an episode runs for ``hand`` in ``scene``.
+
+    Returns
+    -------
+    SceneLayout
+        The XML and the facts the episode needs (palm orientation, wrist mount, object
+        and floor names).
+    """
+    objs = scene.object_list()
+    bodies: list[str] = []
+    assets: list[str] = []
+    floor = ["floor"]
+    walls = ""
+    if scene.kind == "palm":
+        obj = objs[0]
+        q = np.asarray(scene.object_quat)
+        z = -lowest_point(obj, q)
+        mount = (0.0, 0.0, PALM_SCENE_HEIGHT)
+        pos = (scene.offset_xy[0], scene.offset_xy[1], PALM_SCENE_HEIGHT + z)
+        om = object_mjcf(obj, "obj_0", pos=pos, quat=q, friction=scene.friction)
+        bodies.append(om.body)
+        assets.append(om.assets)
+        palm_down = False
+    elif scene.kind == "table":
+        obj = objs[0]
+        q = np.asarray(scene.object_quat)
+        low = lowest_point(obj, q)
+        pos = (scene.offset_xy[0], scene.offset_xy[1], -low)
+        top = _top(obj, q) - low
+        mount = (0.0, 0.0, _start_height(hand, top))
+        om = object_mjcf(obj, "obj_0", pos=pos, quat=q, friction=scene.friction)
+        bodies.append(om.body)
+        assets.append(om.assets)
+        palm_down = True
+    else:
+        w, h = scene.bin_half_width, scene.bin_wall_height
+        t = 0.01
+        wall = []
+        for k, (cx, cy, sx, sy) in enumerate(
+            [(w + t, 0, t, w + 2 * t), (-w - t, 0, t, w + 2 * t), (0, w + t, w, t), (0, -w - t, w, t)]
+        ):
+            wall.append(
+                f'<geom name="bin_wall_{k}" class="environment" type="box" size="{_f(sx)} {_f(sy)} {_f(0.5 * h)}" '
+                f'pos="{_f(cx)} {_f(cy)} {_f(0.5 * h)}" material="bin"/>'
+            )
+            floor.append(f"bin_wall_{k}")
+        walls = "\n    ".join(wall)
+        # Objects start parked in a column beside the bin; the episode drops them at
+        # random poses (seeded) before the grasp.
+        for k, obj in enumerate(objs):
+            pos = (3.0 + 0.3 * k, 0.0, 0.5)
+            om = object_mjcf(obj, f"obj_{k}", pos=pos, friction=scene.friction)
+            bodies.append(om.body)
+            assets.append(om.assets)
+        mount = (0.0, 0.0, _start_height(hand, h))
+        palm_down = True
+
+    hm = hand_mjcf(hand, mount=mount, palm_quat=PALM_DOWN if palm_down else PALM_UP)
+    env_contact = (
+        'condim="1" friction="0 0 0"'
+        if scene.friction == 0.0
+        else f'condim="3" friction="{_f(scene.friction)} 0.005 0.0001"'
+    )
+    xml = f"""<mujoco model="simplehands_{scene.kind}">
+  <!-- Generated by simplehands.sim.scene from a SimpleHandSpec and a SceneSpec. -->
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="{_f(scene.timestep)}" integrator="implicitfast" cone="pyramidal"/>
+  <!-- implicitfast: the joint and servo damping are integrated implicitly, which keeps
+       the light fingers stable at the 2 ms step. -->
+  <visual>
+    <global offwidth="640" offheight="480"/>
+    <quality shadowsize="1024"/>
+  </visual>
+  <asset>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.2 0.3 0.4" rgb2="0.3 0.4 0.5"
+             width="256" height="256"/>
+    <material name="floor" texture="grid" texrepeat="8 8" reflectance="0.1"/>
+    <material name="bin" rgba="0.4 0.5 0.4 0.5"/>
+    {"".join(assets)}
+  </asset>
+  <default>{hm.defaults}
+    <default class="environment">
+      <geom {env_contact}/>
+    </default>
+  </default>
+  <worldbody>
+    <light pos="0 0 2" dir="0 0 -1" directional="true"/>
+    <geom name="floor" class="environment" type="plane" size="2 2 0.05" material="floor"/>
+    {walls}{hm.body}{"".join(bodies)}
+  </worldbody>
+  <tendon>{hm.tendons}
+  </tendon>
+  <actuator>{hm.actuators}
+  </actuator>
+  <sensor>{hm.sensors}
+  </sensor>
+</mujoco>
+"""
+    return SceneLayout(xml, palm_down, mount, scene.object_names, tuple(floor))
+
+
+def _top(obj: Any, quat: Any) -> float:
+    """Highest z of the object's surface with its frame at the origin (m)."""
+    # The highest point is the lowest point of the object turned upside down about x.
+    flip = np.array([0.0, 1.0, 0.0, 0.0])
+    w1, x1, y1, z1 = flip
+    w2, x2, y2, z2 = np.asarray(quat, dtype=np.float64)
+    q = np.array(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ]
+    )
+    return -lowest_point(obj, q)
