@@ -61,6 +61,7 @@ class HandMJCF:
     tendons: str
     actuators: str
     sensors: str
+    contacts: str
 
 
 def _f(x: float) -> str:
@@ -207,9 +208,19 @@ def hand_mjcf(
         )
     sensors = "".join(
         f"""
-    <jointpos name="encoder_{i}" joint="finger_{i}"/>""" for i in range(s.n_fingers)
+    <jointpos name="encoder_{i}" joint="finger_{i}"/>"""
+        for i in range(s.n_fingers)
     )
-    return HandMJCF(defaults, body, tendons, wrist + close, sensors)
+    # Fingers pass through each other: the paper's line fingers meet at the palm centre
+    # when nothing is between them, and a finger-finger contact would stop them above a
+    # small sphere, which the analysis of Sec. 2 does not model.
+    contacts = "".join(
+        f"""
+    <exclude body1="finger_{i}" body2="finger_{j}"/>"""
+        for i in range(s.n_fingers)
+        for j in range(i + 1, s.n_fingers)
+    )
+    return HandMJCF(defaults, body, tendons, wrist + close, sensors, contacts)
 
 
 def close_actuators(spec: SimpleHandSpec) -> tuple[str, ...]:

@@ -1,1 +1,23 @@
-"""Layer `sim` (see ARCHITECTURE.md)."""
+"""MuJoCo simulation of the simple hand: scenes, grasp episodes, settling, shake/sweep.
+
+The stateful, thin layer (ARCHITECTURE.md): specs in, frozen outcomes out; MuJoCo's
+``MjData`` stays inside :class:`~simplehands.sim.physics.Physics`.
+"""
+
+from simplehands.sim.episode import EpisodeSpec, physics_for, run_grasp
+from simplehands.sim.outcome import GraspOutcome
+from simplehands.sim.physics import Physics
+from simplehands.sim.scene import SceneSpec, scene_mjcf
+from simplehands.sim.settle import SettleCriteria, SettleDetector
+
+__all__ = [
+    "EpisodeSpec",
+    "GraspOutcome",
+    "Physics",
+    "SceneSpec",
+    "SettleCriteria",
+    "SettleDetector",
+    "physics_for",
+    "run_grasp",
+    "scene_mjcf",
+]

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from simplehands.errors import ParameterError
+from simplehands.hands.mjcf import HAND_SOLIMP, HAND_SOLREF
 
 
 @dataclass(frozen=True, slots=True)
@@ -49,7 +50,10 @@ def _shape_geom(shape: Any, name: str, mesh_name: str | None, contact: str) -> s
     kind = shape.kind
     pos = _vec(shape.pos)
     quat = _vec(shape.quat)
-    common = f'name="{name}" pos="{pos}" quat="{quat}" {contact} group="1" rgba="0.85 0.45 0.2 1"'
+    common = (
+        f'name="{name}" pos="{pos}" quat="{quat}" {contact} group="1" rgba="0.85 0.45 0.2 1" '
+        f'solref="{HAND_SOLREF}" solimp="{HAND_SOLIMP}"'
+    )
     if kind == "mesh":
         return f'<geom type="mesh" mesh="{mesh_name}" {common} density="0"/>'
     if kind not in ("sphere", "cylinder", "box", "capsule"):
@@ -96,7 +100,14 @@ def object_mjcf(
             assets.append(f'<mesh name="{mesh_name}" vertex="{_vec(verts)}"/>')
         geoms.append(_shape_geom(shape, f"{body_name}_g{k}", mesh_name, contact))
     inertia = np.asarray(obj.inertia, dtype=np.float64)
-    full = (inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2])
+    full = (
+        inertia[0, 0],
+        inertia[1, 1],
+        inertia[2, 2],
+        inertia[0, 1],
+        inertia[0, 2],
+        inertia[1, 2],
+    )
     geom_xml = "\n      ".join(geoms)
     body = f"""
     <body name="{body_name}" pos="{_vec(pos)}" quat="{_vec(quat)}">

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from simplehands.errors import ParameterError, check_nonnegative, check_positive
-from simplehands.hands.mjcf import hand_mjcf
+from simplehands.hands.mjcf import HAND_SOLIMP, HAND_SOLREF, hand_mjcf
 from simplehands.hands.simple_hand import SimpleHandSpec
 from simplehands.sim.objects_mjcf import lowest_point, object_mjcf
 
@@ -81,9 +81,7 @@ class SceneSpec:
             raise ParameterError("objects", self.objects, "a count >= 1 for every object")
         total = sum(n for _, n in objects)
         if self.kind in ("table", "palm") and total != 1:
-            raise ParameterError(
-                "objects", total, f"exactly one object in the {self.kind} scene"
-            )
+            raise ParameterError("objects", total, f"exactly one object in the {self.kind} scene")
         if self.kind == "bin" and not 1 <= total <= 40:
             raise ParameterError("objects", total, "1 to 40 objects in the bin")
         object.__setattr__(self, "objects", objects)
@@ -165,6 +163,7 @@ def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
     assets: list[str] = []
     floor = ["floor"]
     walls = ""
+    ground_z = 0.0
     if scene.kind == "palm":
         obj = objs[0]
         q = np.asarray(scene.object_quat)
@@ -189,16 +188,33 @@ def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
     else:
         w, h = scene.bin_half_width, scene.bin_wall_height
         t = 0.01
-        wall = []
+        # The bin is a mocap body so that it can be shaken (sim.prep); its floor's top
+        # is at z = 0, the ground plane far below catches anything thrown out.
+        wall = [
+            f'<geom name="bin_floor" class="environment" type="box" size="{_f(w + 2 * t)} '
+            f'{_f(w + 2 * t)} {_f(t)}" pos="0 0 {_f(-t)}" material="bin"/>'
+        ]
+        floor.append("bin_floor")
         for k, (cx, cy, sx, sy) in enumerate(
-            [(w + t, 0, t, w + 2 * t), (-w - t, 0, t, w + 2 * t), (0, w + t, w, t), (0, -w - t, w, t)]
+            [
+                (w + t, 0, t, w + 2 * t),
+                (-w - t, 0, t, w + 2 * t),
+                (0, w + t, w, t),
+                (0, -w - t, w, t),
+            ]
         ):
             wall.append(
-                f'<geom name="bin_wall_{k}" class="environment" type="box" size="{_f(sx)} {_f(sy)} {_f(0.5 * h)}" '
+                f'<geom name="bin_wall_{k}" class="environment" type="box" '
+                f'size="{_f(sx)} {_f(sy)} {_f(0.5 * h)}" '
                 f'pos="{_f(cx)} {_f(cy)} {_f(0.5 * h)}" material="bin"/>'
             )
             floor.append(f"bin_wall_{k}")
-        walls = "\n    ".join(wall)
+        walls = (
+            '<body name="bin" mocap="true" pos="0 0 0">\n      '
+            + "\n      ".join(wall)
+            + "\n    </body>"
+        )
+        ground_z = -0.3
         # Objects start parked in a column beside the bin; the episode drops them at
         # random poses (seeded) before the grasp.
         for k, obj in enumerate(objs):
@@ -234,14 +250,19 @@ def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
   </asset>
   <default>{hm.defaults}
     <default class="environment">
-      <geom {env_contact}/>
+      <!-- as stiff as the hand's contacts (hands/mjcf.py): the default solref let a
+           5 N press sink a light part 12 mm into the table. (tuned) -->
+      <geom {env_contact} solref="{HAND_SOLREF}" solimp="{HAND_SOLIMP}"/>
     </default>
   </default>
   <worldbody>
     <light pos="0 0 2" dir="0 0 -1" directional="true"/>
-    <geom name="floor" class="environment" type="plane" size="2 2 0.05" material="floor"/>
+    <geom name="floor" class="environment" type="plane" size="2 2 0.05" material="floor"
+          pos="0 0 {_f(ground_z)}"/>
     {walls}{hm.body}{"".join(bodies)}
   </worldbody>
+  <contact>{hm.contacts}
+  </contact>
   <tendon>{hm.tendons}
   </tendon>
   <actuator>{hm.actuators}

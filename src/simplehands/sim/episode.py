@@ -1,0 +1,203 @@
+"""The grasp episode of Sec. 1.1: reach, grasp, let it settle, withdraw, settle again.
+
+:func:`run_grasp` is the pure-ish function the grasp-table builder calls thousands of
+times: (hand spec, scene spec, episode spec, rng) in, a frozen
+:class:`~simplehands.sim.outcome.GraspOutcome` out. The compiled model is cached per
+(hand, scene) (``sim.physics.compile_model``), so a batch compiles once; a diverged
+simulation becomes ``status="diverged"``, never an exception.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from simplehands.errors import check_int_range, check_nonnegative, check_positive
+from simplehands.hands.simple_hand import SimpleHandSpec
+from simplehands.sim.outcome import GraspOutcome
+from simplehands.sim.physics import Physics
+from simplehands.sim.prep import drop_objects, shake_bin, sweep_bin
+from simplehands.sim.runner import Diverged, Runner
+from simplehands.sim.scene import SceneSpec, scene_mjcf
+from simplehands.sim.settle import SettleCriteria, SettleDetector
+
+
+@dataclass(frozen=True, slots=True)
+class EpisodeSpec:
+    """How a grasp episode is run.
+
+    Parameters
+    ----------
+    reach_speed : float, m/s
+        Approach speed of the palm-down hand.
+    press : float, m
+        After the first contact the approach target goes this far past it, so the
+        force-limited wrist pushes with its full ``wrist_force``.
+    lift_height, lift_speed : float, m and m/s
+        The withdraw.
+    settle : SettleCriteria
+        The quasi-static detector, used after the close and after the withdraw.
+    chunk_steps : int
+        MuJoCo steps between controller actions (10 x 2 ms).
+    penetration_tol : float, m
+        Interpenetration deeper than this is a divergence.
+    bin_settle_time : float, s
+        How long dropped bin objects fall and settle before the grasp.
+    shake, sweep : bool
+        Preparatory actions of Sec. 1.1 (bin scene only).
+    """
+
+    reach_speed: float = 0.2  # (real) a careful approach
+    press: float = 0.02  # (tuned) 20 mm x 1000 N/m saturates the 5 N wrist
+    lift_height: float = 0.1  # (real) clear of a 6 cm bin wall
+    lift_speed: float = 0.2  # (real)
+    settle: SettleCriteria = field(default_factory=SettleCriteria)
+    chunk_steps: int = 10  # (tuned) 20 ms control period
+    penetration_tol: float = 0.01  # (tuned) a dropped object dents the floor ~2 mm
+    bin_settle_time: float = 1.0  # (tuned) a 10-object drop stops bouncing in < 1 s
+    shake: bool = False
+    sweep: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("reach_speed", "lift_height", "lift_speed", "penetration_tol"):
+            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+        for name in ("press", "bin_settle_time"):
+            object.__setattr__(self, name, check_nonnegative(name, getattr(self, name)))
+        object.__setattr__(self, "chunk_steps", check_int_range("chunk_steps", self.chunk_steps, 1))
+
+
+#: Physics objects by (hand, scene XML): a batch of episodes reuses one model and one
+#: MjData (reset between episodes) instead of rebuilding them.
+_PHYSICS: dict[tuple[SimpleHandSpec, str], Physics] = {}
+_PHYSICS_MAX = 8
+
+
+def physics_for(hand: SimpleHandSpec, scene: SceneSpec) -> Physics:
+    """A reset :class:`Physics` for (hand, scene), reused across calls."""
+    key = (hand, scene_mjcf(hand, scene).xml)
+    ph = _PHYSICS.pop(key, None)
+    if ph is None:
+        ph = Physics(hand, scene)
+    else:
+        ph.reset()
+    _PHYSICS[key] = ph  # most recently used last
+    while len(_PHYSICS) > _PHYSICS_MAX:
+        del _PHYSICS[next(iter(_PHYSICS))]
+    return ph
+
+
+def run_grasp(
+    hand: SimpleHandSpec,
+    scene: SceneSpec,
+    *,
+    rng: np.random.Generator,
+    episode: EpisodeSpec | None = None,
+    recorder: Callable[[Physics], None] | None = None,
+) -> GraspOutcome:
+    """One blind grasp: reach, close, settle, withdraw, settle.
+
+    Parameters
+    ----------
+    hand : SimpleHandSpec
+    scene : SceneSpec
+    rng : numpy.random.Generator
+        Bin drops and encoder noise; the same seed gives the same outcome.
+    episode : EpisodeSpec, optional
+    recorder : callable, optional
+        ``recorder(physics)`` after every control chunk (frames for a video).
+
+    Returns
+    -------
+    GraspOutcome
+    """
+    ep = episode or EpisodeSpec()
+    t_wall = time.perf_counter()
+    physics = physics_for(hand, scene)
+    runner = Runner(physics, ep.chunk_steps, ep.penetration_tol, recorder)
+    status, detail = "ok", ""
+    try:
+        if scene.kind == "bin":
+            drop_objects(runner, rng=rng, settle_time=ep.bin_settle_time)
+            if ep.shake:
+                shake_bin(runner)
+            if ep.sweep:
+                sweep_bin(runner, speed=ep.reach_speed)
+        if physics.layout.palm_down:
+            _reach(runner, ep)
+        if not _close(runner, ep):
+            status, detail = "timeout", "the grasp did not settle"
+        z_before = physics.object_positions()[:, 2].copy()
+        if not _withdraw(runner, ep):
+            status, detail = "timeout", "the withdraw did not settle"
+    except Diverged as exc:
+        status, detail = "diverged", str(exc)
+    if status == "diverged":
+        n = physics.n_objects
+        encoders = np.full(hand.n_fingers, np.nan)
+        poses = np.full((n, 7), np.nan)
+        held = np.zeros(n, bool)
+    else:
+        encoders = physics.encoders(rng=rng)
+        poses = physics.object_poses_in_hand()
+        touch_hand, touch_floor = physics.contacts()
+        lifted = physics.object_positions()[:, 2] - z_before >= 0.5 * ep.lift_height
+        held = touch_hand & lifted & ~touch_floor
+    return GraspOutcome(
+        encoders=encoders,
+        object_poses=poses,
+        held=held,
+        status=status,
+        steps=runner.steps,
+        sim_time=physics.time,
+        wall_time=time.perf_counter() - t_wall,
+        detail=detail,
+        object_names=physics.layout.object_names,
+    )
+
+
+def _reach(runner: Runner, ep: EpisodeSpec) -> None:
+    """Lower the palm-down hand until it touches something, then press on."""
+    ph = runner.physics
+    mount_z = ph.layout.mount[2]
+    # Never drive the palm below the finger radius over the floor (a missed grasp
+    # reaches the floor with the open fingertips long before that).
+    limit = -(mount_z - ph.hand.finger_radius)
+    ph.set_wrist_velocity(vz=-ep.reach_speed)
+    runner.run_until(lambda: ph.hand_in_contact() or ph.wrist_target()[2] <= limit, 10.0)
+    ph.set_wrist_velocity()
+    target = ph.wrist_target()
+    target[2] = max(ph.wrist_position()[2] - ep.press, limit)
+    ph.set_wrist_target(target)
+
+
+def _settle(runner: Runner, ep: EpisodeSpec, start: float) -> bool:
+    ph = runner.physics
+    det = SettleDetector(ep.settle, start)
+
+    def done() -> bool:
+        return det.update(ph.time, *ph.speeds())
+
+    return runner.run_until(done, start - ph.time + ep.settle.timeout)
+
+
+def _close(runner: Runner, ep: EpisodeSpec) -> bool:
+    """Ramp the actuator to its final command; settle after the ramp."""
+    ph = runner.physics
+    ramp = ph.start_close()
+    return _settle(runner, ep, ph.time + ramp)
+
+
+def _withdraw(runner: Runner, ep: EpisodeSpec) -> bool:
+    """Lift the hand by ``lift_height`` (world +z) and settle again."""
+    ph = runner.physics
+    goal = ph.wrist_position()[2] + ep.lift_height
+    ph.set_wrist_velocity(vz=ep.lift_speed)
+    runner.run_until(lambda: ph.wrist_target()[2] >= goal, 10.0)
+    ph.set_wrist_velocity()
+    target = ph.wrist_target()
+    target[2] = goal
+    ph.set_wrist_target(target)
+    return _settle(runner, ep, ph.time)

@@ -1,0 +1,323 @@
+"""The one thin wrapper around MuJoCo's ``MjModel``/``MjData`` for a built scene.
+
+Callers get names and a few verbs (reset, place objects, command the wrist and the
+closing actuator, step, read encoders and poses); ``MjData`` never leaves this module
+(the renderer asks for :meth:`Physics._handles`). Compiled models are cached by their
+XML text, so a batch of episodes on one (hand, scene) compiles once.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from typing import Any
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from simplehands.errors import SimpleHandsError
+from simplehands.hands.mjcf import PALM_BODY, WRIST_JOINTS, close_actuators, close_target
+from simplehands.hands.simple_hand import SimpleHandSpec
+from simplehands.sim.scene import SceneLayout, SceneSpec, scene_mjcf
+
+#: MuJoCo warnings that mean the step went wrong (the others are informational).
+_BAD_WARNINGS = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_CONTACTFULL,
+    mujoco.mjtWarning.mjWARN_CNSTRFULL,
+    mujoco.mjtWarning.mjWARN_BADCTRL,
+)
+
+
+@functools.lru_cache(maxsize=32)
+def compile_model(xml: str) -> mujoco.MjModel:
+    """Compile MJCF text (cached: the same text returns the same model)."""
+    try:
+        return mujoco.MjModel.from_xml_string(xml)
+    except ValueError as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else "compile error"
+        raise SimpleHandsError(f"the model does not compile: {first}") from None
+
+
+def quat_mul(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Hamilton product of quaternions (w, x, y, z), broadcast over leading axes."""
+    aw, ax, ay, az = np.moveaxis(a, -1, 0)
+    bw, bx, by, bz = np.moveaxis(b, -1, 0)
+    return np.stack(
+        [
+            aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+        ],
+        axis=-1,
+    )
+
+
+class Physics:
+    """A scene's model and one simulation state, addressed by name.
+
+    Parameters
+    ----------
+    hand : SimpleHandSpec
+    scene : SceneSpec
+    """
+
+    def __init__(self, hand: SimpleHandSpec, scene: SceneSpec) -> None:
+        self.hand = hand
+        self.scene = scene
+        self.layout: SceneLayout = scene_mjcf(hand, scene)
+        self._m = compile_model(self.layout.xml)
+        self._d = mujoco.MjData(self._m)
+        m = self._m
+        name2id = functools.partial(mujoco.mj_name2id, m)
+        self._finger_q = np.array([m.jnt_qposadr[m.joint(n).id] for n in hand.finger_names])
+        self._finger_v = np.array([m.jnt_dofadr[m.joint(n).id] for n in hand.finger_names])
+        self._wrist_q = np.array([m.jnt_qposadr[m.joint(n).id] for n in WRIST_JOINTS])
+        self._wrist_v = np.array([m.jnt_dofadr[m.joint(n).id] for n in WRIST_JOINTS])
+        self._wrist_act = np.array([m.actuator(n).id for n in WRIST_JOINTS])
+        self._close_act = np.array([m.actuator(n).id for n in close_actuators(hand)])
+        self._close_target = close_target(hand)
+        self._close_speed = (self._close_target - hand.open_angle) / hand.close_time
+        self._encoder_adr = np.array(
+            [m.sensor_adr[m.sensor(f"encoder_{i}").id] for i in range(hand.n_fingers)]
+        )
+        self._palm = m.body(PALM_BODY).id
+        # Hand dofs: everything from the wrist down, for the settle detector.
+        wrist_body = m.body("wrist").id
+        hand_bodies = {b for b in range(m.nbody) if _is_under(m, b, wrist_body)}
+        self._hand_geoms = np.array([g for g in range(m.ngeom) if m.geom_bodyid[g] in hand_bodies])
+        self._hand_rot_dofs = np.array(
+            [
+                m.jnt_dofadr[j]
+                for j in range(m.njnt)
+                if m.jnt_bodyid[j] in hand_bodies and m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE
+            ]
+        )
+        self._obj_body = np.array([m.body(n).id for n in self.layout.object_names])
+        self._obj_q = np.array([m.jnt_qposadr[m.joint(n).id] for n in self.layout.object_names])
+        self._obj_v = np.array([m.jnt_dofadr[m.joint(n).id] for n in self.layout.object_names])
+        # geom id -> object index (-1 for anything else)
+        self._geom_obj = np.full(m.ngeom, -1)
+        for k, b in enumerate(self._obj_body):
+            self._geom_obj[m.geom_bodyid == b] = k
+        self._is_hand_geom = np.zeros(m.ngeom, bool)
+        self._is_hand_geom[self._hand_geoms] = True
+        self._is_floor_geom = np.zeros(m.ngeom, bool)
+        for n in self.layout.floor_geoms:
+            self._is_floor_geom[name2id(mujoco.mjtObj.mjOBJ_GEOM, n)] = True
+        bin_id = name2id(mujoco.mjtObj.mjOBJ_BODY, "bin")
+        self._bin_mocap = int(m.body_mocapid[bin_id]) if bin_id >= 0 else -1
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+    def reset(self) -> None:
+        """Back to the model's initial state: hand open, wrist at its mount."""
+        m, d = self._m, self._d
+        mujoco.mj_resetData(m, d)
+        d.qpos[self._finger_q] = self.hand.open_angle
+        d.act[self._close_act] = self.hand.open_angle
+        if self.hand.coupling != "three-spring":
+            d.qpos[m.jnt_qposadr[m.joint("shaft").id]] = self.hand.open_angle
+        mujoco.mj_forward(m, d)
+
+    @property
+    def time(self) -> float:
+        """Simulated time, s."""
+        return float(self._d.time)
+
+    @property
+    def timestep(self) -> float:
+        return float(self._m.opt.timestep)
+
+    @property
+    def n_objects(self) -> int:
+        return len(self._obj_body)
+
+    def step(self, n: int) -> None:
+        """Advance ``n`` steps inside MuJoCo (no Python per step)."""
+        mujoco.mj_step(self._m, self._d, nstep=n)
+
+    def forward(self) -> None:
+        mujoco.mj_forward(self._m, self._d)
+
+    def set_object_pose(self, k: int, pos: Any, quat: Any) -> None:
+        """Place object ``k`` (world frame, at rest)."""
+        a = self._obj_q[k]
+        self._d.qpos[a : a + 3] = pos
+        self._d.qpos[a + 3 : a + 7] = np.asarray(quat) / np.linalg.norm(quat)
+        v = self._obj_v[k]
+        self._d.qvel[v : v + 6] = 0.0
+
+    # ---------------------------------------------------------------- commands
+    def set_wrist_velocity(self, vx: float = 0.0, vy: float = 0.0, vz: float = 0.0) -> None:
+        """World-frame speed of the wrist servos' targets (m/s); yaw held."""
+        self._d.ctrl[self._wrist_act[:3]] = (vx, vy, vz)
+        self._d.ctrl[self._wrist_act[3]] = 0.0
+
+    def wrist_target(self) -> NDArray[np.float64]:
+        """(4,) the wrist servos' targets: x, y, z offsets from the mount (m), yaw (rad)."""
+        return np.array(self._d.act[self._wrist_act])
+
+    def set_wrist_target(self, target: Any) -> None:
+        """Move the wrist servos' targets (x, y, z offsets from the mount, yaw)."""
+        self._d.act[self._wrist_act] = target
+
+    def wrist_position(self) -> NDArray[np.float64]:
+        """(4,) the wrist joints: x, y, z offsets from the mount (m), yaw (rad)."""
+        return np.array(self._d.qpos[self._wrist_q])
+
+    def teleport_wrist(self, target: Any) -> None:
+        """Put the wrist (and its servo targets) at ``target`` at rest (set-up only)."""
+        self._d.qpos[self._wrist_q] = target
+        self._d.qvel[self._wrist_v] = 0.0
+        self._d.act[self._wrist_act] = target
+        mujoco.mj_forward(self._m, self._d)
+
+    def start_close(self) -> float:
+        """Start the actuator ramp; returns its duration (s)."""
+        self._d.ctrl[self._close_act] = self._close_speed
+        return self.hand.close_time
+
+    def close_done(self) -> bool:
+        """The ramp has reached its final command."""
+        return bool(np.all(self._d.act[self._close_act] >= self._close_target - 1e-9))
+
+    def set_bin_offset(self, xy: Any) -> None:
+        """Move the (mocap) bin to ``xy`` (m) from its home; for shaking."""
+        if self._bin_mocap < 0:
+            return
+        self._d.mocap_pos[self._bin_mocap, :2] = xy
+
+    # -------------------------------------------------------------- readings
+    def joint_angles(self) -> NDArray[np.float64]:
+        """(N,) finger angles, rad (exact, before the encoder model)."""
+        return np.array(self._d.sensordata[self._encoder_adr])
+
+    def encoders(self, *, rng: np.random.Generator | None = None) -> NDArray[np.float64]:
+        """(N,) encoder readings, rad: noise (needs ``rng``) then quantization."""
+        theta = self.joint_angles()
+        if self.hand.encoder_noise > 0.0:
+            if rng is None:
+                raise SimpleHandsError("encoder noise needs an rng")
+            theta = theta + rng.normal(0.0, self.hand.encoder_noise, size=theta.shape)
+        res = self.hand.encoder_resolution
+        if res > 0.0:
+            theta = np.round(theta / res) * res
+        return np.asarray(theta)
+
+    def palm_pose(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Hand frame in the world: position (3,) m and quaternion (4,) wxyz."""
+        return np.array(self._d.xpos[self._palm]), np.array(self._d.xquat[self._palm])
+
+    def object_positions(self) -> NDArray[np.float64]:
+        """(n, 3) object frame origins in the world, m."""
+        return np.array(self._d.xpos[self._obj_body])
+
+    def object_poses_in_hand(self) -> NDArray[np.float64]:
+        """(n, 7) ``X_HO`` as [x, y, z, qw, qx, qy, qz] (hand frame, m)."""
+        p_wh, q_wh = self.palm_pose()
+        r_wh = np.array(self._d.xmat[self._palm]).reshape(3, 3)
+        p_wo = self.object_positions()
+        q_wo = np.array(self._d.xquat[self._obj_body])
+        p_ho = (p_wo - p_wh) @ r_wh  # R_WH^T (p_WO - p_WH), row-wise
+        q_hw = q_wh * np.array([1.0, -1.0, -1.0, -1.0])
+        q_ho = quat_mul(np.broadcast_to(q_hw, q_wo.shape), q_wo)
+        q_ho *= np.where(q_ho[:, :1] < 0.0, -1.0, 1.0)  # a canonical sign: qw >= 0
+        return np.concatenate([p_ho, q_ho], axis=1)
+
+    def contacts(self) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+        """Which objects touch the hand, and which touch the floor or bin.
+
+        Returns
+        -------
+        touch_hand, touch_floor : (n,) bool
+        """
+        d = self._d
+        n = self.n_objects
+        hand = np.zeros(n, bool)
+        floor = np.zeros(n, bool)
+        if d.ncon == 0 or n == 0:
+            return hand, floor
+        geom = np.asarray(d.contact.geom[: d.ncon])
+        g1, g2 = geom[:, 0], geom[:, 1]
+        o1, o2 = self._geom_obj[g1], self._geom_obj[g2]
+        for obj, other in ((o1, g2), (o2, g1)):
+            sel = obj >= 0
+            hand[obj[sel & self._is_hand_geom[other]]] = True
+            floor[obj[sel & self._is_floor_geom[other]]] = True
+        return hand, floor
+
+    def hand_in_contact(self) -> bool:
+        """Any hand geom touches anything (objects, table, bin)."""
+        d = self._d
+        if d.ncon == 0:
+            return False
+        geom = np.asarray(d.contact.geom[: d.ncon])
+        return bool(np.any(self._is_hand_geom[geom]))
+
+    def speeds(self) -> tuple[float, float]:
+        """Settle-detector speeds: max hinge speed of the hand (rad/s), and max of the
+        wrist's linear speed and the speed of every object touching the hand (m/s)."""
+        d = self._d
+        qvel = d.qvel
+        joint = (
+            float(np.max(np.abs(qvel[self._hand_rot_dofs]))) if self._hand_rot_dofs.size else 0.0
+        )
+        linear = float(np.max(np.abs(qvel[self._wrist_v[:3]])))
+        touching, _ = self.contacts()
+        for k in np.nonzero(touching)[0]:
+            v = self._obj_v[k]
+            linear = max(linear, float(np.linalg.norm(qvel[v : v + 3])))
+        return joint, linear
+
+    def divergence(self, penetration_tol: float) -> str:
+        """Why the simulation has diverged ('' if it has not)."""
+        d = self._d
+        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
+            return "non-finite state"
+        for w in _BAD_WARNINGS:
+            if d.warning[int(w)].number > 0:
+                return f"MuJoCo warning {w.name}"
+        if d.ncon:
+            depth = -float(np.min(d.contact.dist[: d.ncon]))
+            if depth > penetration_tol:
+                return f"interpenetration {depth:.4f} m > {penetration_tol:g} m"
+        return ""
+
+    def any_warning(self) -> bool:
+        """True if MuJoCo has raised any warning since the reset."""
+        return bool(np.any(self._d.warning.number > 0))
+
+    def to_xml(self) -> str:
+        """The exact MJCF this physics was compiled from."""
+        return self.layout.xml
+
+    def _handles(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
+        """The raw model and data, for :mod:`simplehands.sim.render` only."""
+        return self._m, self._d
+
+
+def _is_under(m: mujoco.MjModel, body: int, ancestor: int) -> bool:
+    while body > 0:
+        if body == ancestor:
+            return True
+        body = int(m.body_parentid[body])
+    return ancestor == 0
+
+
+def random_quaternion(rng: np.random.Generator) -> NDArray[np.float64]:
+    """A uniformly distributed unit quaternion (w, x, y, z) (Shoemake's method)."""
+    u1, u2, u3 = rng.random(3)
+    a, b = math.sqrt(1.0 - u1), math.sqrt(u1)
+    return np.array(
+        [
+            b * math.cos(2 * math.pi * u3),
+            a * math.sin(2 * math.pi * u2),
+            a * math.cos(2 * math.pi * u2),
+            b * math.sin(2 * math.pi * u3),
+        ]
+    )

@@ -1,0 +1,76 @@
+"""Stepping a :class:`~simplehands.sim.physics.Physics` in chunks, watching for trouble.
+
+The controller acts once per chunk (``chunk_steps`` MuJoCo steps, 20 ms by default):
+every command is a servo target *speed* that MuJoCo integrates inside the step, so no
+Python runs per step and the episode loop costs little more than the engine itself
+(``benchmarks/bench_episode.py``). After each chunk the runner checks for divergence
+and hands the state to an optional recorder (video frames).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from simplehands.sim.physics import Physics
+
+
+class Diverged(Exception):
+    """Raised inside an episode when the simulation diverged; becomes a status."""
+
+
+@dataclass(slots=True)
+class Runner:
+    """Chunked stepping with divergence checks.
+
+    Parameters
+    ----------
+    physics : Physics
+    chunk_steps : int
+        MuJoCo steps per controller chunk.
+    penetration_tol : float, m
+        Interpenetration deeper than this counts as divergence.
+    recorder : callable, optional
+        Called as ``recorder(physics)`` after every chunk.
+    """
+
+    physics: Physics
+    chunk_steps: int = 10
+    penetration_tol: float = 0.01
+    recorder: Callable[[Physics], None] | None = None
+    steps: int = field(default=0, init=False)
+
+    @property
+    def chunk_time(self) -> float:
+        return self.chunk_steps * self.physics.timestep
+
+    def chunk(self) -> None:
+        """Step one chunk; raise :class:`Diverged` if the state went bad."""
+        self.physics.step(self.chunk_steps)
+        self.steps += self.chunk_steps
+        why = self.physics.divergence(self.penetration_tol)
+        if why:
+            raise Diverged(why)
+        if self.recorder is not None:
+            self.recorder(self.physics)
+
+    def run_for(self, duration: float) -> None:
+        """Step for ``duration`` seconds (rounded up to whole chunks)."""
+        end = self.physics.time + duration - 1e-9
+        while self.physics.time < end:
+            self.chunk()
+
+    def run_until(self, done: Callable[[], bool], limit: float) -> bool:
+        """Step until ``done()`` (checked after each chunk) or ``limit`` seconds pass.
+
+        Returns
+        -------
+        bool
+            Whether ``done()`` became true.
+        """
+        end = self.physics.time + limit - 1e-9
+        while self.physics.time < end:
+            self.chunk()
+            if done():
+                return True
+        return False
