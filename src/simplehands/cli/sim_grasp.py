@@ -1,0 +1,292 @@
+"""``simplehands sim grasp|bin|export|view``: thin commands over ``simplehands.sim``."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import click
+
+from simplehands.cli.output import emit, json_option
+from simplehands.errors import SimpleHandsError
+
+
+def _hand_options(f: Callable[..., Any]) -> Callable[..., Any]:
+    options = [
+        click.option(
+            "--coupling",
+            type=click.Choice(["four-spring", "stall", "three-spring"]),
+            default="four-spring",
+            show_default=True,
+            help="How the fingers are coupled to the actuator (Sec. 2.2).",
+        ),
+        click.option(
+            "--finger-offset",
+            type=float,
+            default=None,
+            help="theta_0 of the finger springs for three-spring, rad [default: pi/2].",
+        ),
+        click.option(
+            "--friction", type=float, default=0.0, show_default=True, help="Hand friction."
+        ),
+        click.option(
+            "--scene-friction",
+            type=float,
+            default=0.0,
+            show_default=True,
+            help="Friction of the objects, table and bin.",
+        ),
+        click.option(
+            "--hand-file",
+            type=click.Path(dir_okay=False, path_type=Path),
+            default=None,
+            help="TOML file with a [hand] table (SimpleHandSpec fields); flags override it.",
+        ),
+        click.option("--seed", type=int, default=0, show_default=True, help="Random seed."),
+    ]
+    for opt in reversed(options):
+        f = opt(f)
+    return f
+
+
+def _object_options(f: Callable[..., Any]) -> Callable[..., Any]:
+    options = [
+        click.option(
+            "--object",
+            "object_name",
+            default="sphere",
+            show_default=True,
+            help="Catalog name: sphere, cylinder, box, capsule, prism345, prism:..., mesh:PATH.",
+        ),
+        click.option("--radius", type=float, default=None, help="Object radius, m."),
+        click.option("--length", type=float, default=None, help="Object length, m."),
+        click.option("--density", type=float, default=None, help="Object density, kg/m^3."),
+        click.option(
+            "--offset-xy",
+            type=(float, float),
+            default=(0.0, 0.0),
+            show_default=True,
+            help="Object offset from the hand axis (palm: on the palm), m.",
+        ),
+    ]
+    for opt in reversed(options):
+        f = opt(f)
+    return f
+
+
+def _media_options(f: Callable[..., Any]) -> Callable[..., Any]:
+    f = click.option(
+        "--frames",
+        "frames_dir",
+        type=click.Path(file_okay=False, path_type=Path),
+        default=None,
+        help="Write PNG frames into this folder.",
+    )(f)
+    return click.option(
+        "--video",
+        type=click.Path(dir_okay=False, path_type=Path),
+        default=None,
+        help="Write an MP4 of the episode (imageio-ffmpeg).",
+    )(f)
+
+
+def _hand(kw: dict[str, Any]) -> Any:
+    from simplehands.hands import SimpleHandSpec
+
+    base = (
+        SimpleHandSpec() if kw["hand_file"] is None else SimpleHandSpec.from_toml(kw["hand_file"])
+    )
+    data = base.to_dict()
+    data["coupling"] = kw["coupling"]
+    data["friction"] = kw["friction"]
+    if kw["finger_offset"] is not None:
+        data["finger_offset"] = kw["finger_offset"]
+    return SimpleHandSpec.from_dict(data)
+
+
+def _single_object(kw: dict[str, Any]) -> Any:
+    from simplehands.geometry import make_object
+
+    overrides = {k: kw[k] for k in ("radius", "length", "density") if kw[k] is not None}
+    return make_object(kw["object_name"], **overrides)
+
+
+def _scene(kw: dict[str, Any], kind: str) -> Any:
+    from simplehands.geometry import parse_object_counts
+    from simplehands.sim import SceneSpec
+
+    if kind == "bin":
+        objects = parse_object_counts(kw["objects"])
+        return SceneSpec(kind="bin", objects=objects, friction=kw["scene_friction"])
+    return SceneSpec(
+        kind=kind,
+        objects=((_single_object(kw), 1),),
+        offset_xy=kw["offset_xy"],
+        friction=kw["scene_friction"],
+    )
+
+
+def _prepare_gl() -> None:
+    # Offscreen rendering needs a GL back-end chosen before MuJoCo is imported.
+    if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
+        os.environ["MUJOCO_GL"] = "egl"
+
+
+def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool) -> None:
+    _prepare_gl()
+    import numpy as np
+
+    from simplehands.sim import EpisodeSpec, run_grasp
+
+    for name in ("video", "frames_dir"):
+        if kw.get(name) is not None and Path(kw[name]).exists() and name == "video":
+            if Path(kw[name]).is_dir():
+                raise SimpleHandsError(f"--video {kw[name]} is a folder")
+    hand = _hand(kw)
+    scene = _scene(kw, kind)
+    episode = EpisodeSpec(shake=shake, sweep=sweep)
+    recorder = None
+    if kw.get("video") is not None or kw.get("frames_dir") is not None:
+        from simplehands.sim.render import FrameRecorder
+
+        recorder = FrameRecorder()
+    outcome = run_grasp(
+        hand, scene, rng=np.random.default_rng(kw["seed"]), episode=episode, recorder=recorder
+    )
+    result: dict[str, Any] = outcome.to_dict()
+    result["hand"] = hand.to_dict()
+    result["scene"] = scene.to_dict()
+    result["seed"] = kw["seed"]
+    if recorder is not None:
+        try:
+            if kw.get("frames_dir") is not None:
+                result["frames"] = len(recorder.write_frames(kw["frames_dir"]))
+            if kw.get("video") is not None:
+                result["video"] = str(recorder.write_video(kw["video"]))
+        finally:
+            recorder.close()
+    emit(result, as_json, summary=_summary(result))
+
+
+def _summary(r: dict[str, Any]) -> str:
+    import math
+
+    enc = ", ".join(f"{math.degrees(v):.2f}" if v == v else "nan" for v in r["encoders"])
+    lines = [
+        f"{r['scene']['kind']} grasp: status {r['status']}"
+        + (f" ({r['detail']})" if r["detail"] else ""),
+        f"  held {r['n_held']} of {len(r['held'])} objects",
+        f"  encoders (deg): {enc}",
+        f"  {r['steps']} steps, {r['sim_time']:.2f} s simulated, {r['wall_time'] * 1e3:.0f} ms wall",
+    ]
+    for name, pose, held in zip(r["object_names"], r["object_poses"], r["held"], strict=True):
+        if held:
+            x, y, z = (1e3 * v for v in pose[:3])
+            lines.append(f"  {name} in the hand at ({x:.1f}, {y:.1f}, {z:.1f}) mm")
+    for key in ("video", "frames"):
+        if key in r:
+            lines.append(f"  {key}: {r[key]}")
+    return "\n".join(lines)
+
+
+@click.command()
+@_object_options
+@click.option(
+    "--scene",
+    "scene_kind",
+    type=click.Choice(["table", "palm"]),
+    default="table",
+    show_default=True,
+    help="table: reach from above; palm: palm-up, object on the palm (Sec. 2).",
+)
+@_hand_options
+@_media_options
+@json_option
+def grasp(scene_kind: str, as_json: bool, **kw: Any) -> None:
+    """One blind grasp of a single object: reach, close, settle, withdraw."""
+    _run(scene_kind, kw, as_json, shake=False, sweep=False)
+
+
+@click.command("bin")
+@click.option(
+    "--objects",
+    default="cylinder:10",
+    show_default=True,
+    help="Objects in the bin as name:count,... (e.g. cylinder:10,prism345:8).",
+)
+@click.option("--shake", is_flag=True, help="Shake the bin before the grasp.")
+@click.option("--sweep", is_flag=True, help="Sweep the bin floor toward the centre first.")
+@_hand_options
+@_media_options
+@json_option
+def bin_grasp(shake: bool, sweep: bool, as_json: bool, **kw: Any) -> None:
+    """One blind grasp in a bin of randomly dropped objects."""
+    _run("bin", kw, as_json, shake=shake, sweep=sweep)
+
+
+def _export_scene(kw: dict[str, Any], kind: str) -> tuple[Any, Any]:
+    hand = _hand(kw)
+    if kind == "bin":
+        kw = {**kw, "objects": kw["objects"] or "cylinder:10"}
+    return hand, _scene(kw, kind)
+
+
+@click.command()
+@_object_options
+@click.option(
+    "--scene",
+    "scene_kind",
+    type=click.Choice(["table", "palm", "bin"]),
+    default="table",
+    show_default=True,
+)
+@click.option("--objects", default=None, help="Bin objects as name:count,... (bin scene).")
+@_hand_options
+@click.option(
+    "--out",
+    type=click.Path(dir_okay=False, path_type=Path),
+    required=True,
+    help="Where to write the MJCF.",
+)
+@json_option
+def export(scene_kind: str, out: Path, as_json: bool, **kw: Any) -> None:
+    """Write the exact MJCF model an episode with these options runs."""
+    from simplehands._atomic import write_text_atomic
+    from simplehands.sim.physics import compile_model
+    from simplehands.sim.scene import scene_mjcf
+
+    hand, scene = _export_scene(kw, scene_kind)
+    xml = scene_mjcf(hand, scene).xml
+    model = compile_model(xml)  # never write a model that does not compile
+    write_text_atomic(out, xml)
+    result = {"out": str(out), "nbody": model.nbody, "ngeom": model.ngeom, "nu": model.nu}
+    emit(result, as_json, summary=f"wrote {out} ({model.nbody} bodies, {model.ngeom} geoms)")
+
+
+@click.command()
+@_object_options
+@click.option(
+    "--scene",
+    "scene_kind",
+    type=click.Choice(["table", "palm", "bin"]),
+    default="table",
+    show_default=True,
+)
+@click.option("--objects", default=None, help="Bin objects as name:count,... (bin scene).")
+@_hand_options
+def view(scene_kind: str, **kw: Any) -> None:
+    """Open MuJoCo's interactive viewer on the scene (needs a display)."""
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise SimpleHandsError(
+            "sim view needs a display (none found: DISPLAY is unset); "
+            "use 'sim grasp --video out.mp4' instead"
+        )
+    import mujoco.viewer
+
+    from simplehands.sim.physics import compile_model
+    from simplehands.sim.scene import scene_mjcf
+
+    hand, scene = _export_scene(kw, scene_kind)
+    mujoco.viewer.launch(compile_model(scene_mjcf(hand, scene).xml))
