@@ -140,10 +140,9 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
 
     from simplehands.sim import EpisodeSpec, run_grasp
 
-    for name in ("video", "frames_dir"):
-        if kw.get(name) is not None and Path(kw[name]).exists() and name == "video":
-            if Path(kw[name]).is_dir():
-                raise SimpleHandsError(f"--video {kw[name]} is a folder")
+    # Validate before any work: a folder given as the video file fails only at the end.
+    if kw.get("video") is not None and Path(kw["video"]).is_dir():
+        raise SimpleHandsError(f"--video {kw['video']} is a folder, expected a file name")
     hand = _hand(kw)
     scene = _scene(kw, kind)
     episode = EpisodeSpec(shake=shake, sweep=sweep)
@@ -179,7 +178,8 @@ def _summary(r: dict[str, Any]) -> str:
         + (f" ({r['detail']})" if r["detail"] else ""),
         f"  held {r['n_held']} of {len(r['held'])} objects",
         f"  encoders (deg): {enc}",
-        f"  {r['steps']} steps, {r['sim_time']:.2f} s simulated, {r['wall_time'] * 1e3:.0f} ms wall",
+        f"  {r['steps']} steps, {r['sim_time']:.2f} s simulated,"
+        f" {r['wall_time'] * 1e3:.0f} ms wall",
     ]
     for name, pose, held in zip(r["object_names"], r["object_poses"], r["held"], strict=True):
         if held:
