@@ -1,0 +1,1 @@
+"""Grasp-table generators: ``sample(spec, sample_id, *, rng) -> row`` functions."""

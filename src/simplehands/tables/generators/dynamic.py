@@ -1,0 +1,60 @@
+"""The ``dynamic`` generator: one MuJoCo grasp episode per sample (Sec. 1.1).
+
+For the ``table`` and ``palm`` scenes the sample draws the object's initial pose
+(:mod:`simplehands.tables.samplers`); for ``bin`` it draws a bin seed, from which the
+episode drops the objects, and a blind grasp location in the bin. Everything else is
+:func:`simplehands.sim.episode.run_grasp`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from simplehands.sim.episode import EpisodeSpec, run_grasp
+from simplehands.sim.scene import SceneSpec
+from simplehands.tables.generators.common import base_row, hand_of, initial_pose, objects_of
+from simplehands.tables.spec import TableSpec
+
+
+def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
+    """One dynamic grasp-table row."""
+    hand = hand_of(spec)
+    row = base_row(spec, hand)
+    objects = objects_of(spec)
+    if spec.scene == "bin":
+        bin_seed = int(rng.integers(0, 2**31 - 1))
+        scene = SceneSpec(kind="bin", objects=objects, friction=spec.friction)
+        episode_rng = np.random.default_rng(bin_seed)
+        row |= {"bin_seed": bin_seed, "init_pose": None, "grasp_xy_yaw": [0.0, 0.0, 0.0]}
+        outcome = run_grasp(hand, scene, rng=episode_rng, episode=EpisodeSpec())
+    else:
+        init = initial_pose(spec, rng=rng)
+        scene = SceneSpec(
+            kind=spec.scene,
+            objects=objects,
+            offset_xy=init.offset_xy,
+            object_quat=init.quat,
+            friction=spec.friction,
+        )
+        row |= {"init_pose": init.as_pose(math.nan), "grasp_xy_yaw": [0.0, 0.0, 0.0]}
+        outcome = run_grasp(hand, scene, rng=rng)
+    n_held = outcome.n_held
+    poses = outcome.object_poses
+    row |= {
+        "encoders": [float(v) for v in outcome.encoders],
+        "actuator": None,
+        "final_poses": [[float(v) for v in p] for p in poses],
+        "held": [bool(h) for h in outcome.held],
+        "n_held": n_held,
+        "final_pose": [float(v) for v in poses[int(np.argmax(outcome.held))]] if n_held == 1 else None,
+        "contacts": [],
+        "success": n_held == 1,
+        "energy": None,
+        "status": outcome.status,
+        "steps": int(outcome.steps),
+        "sim_time": float(outcome.sim_time),
+    }
+    return row
