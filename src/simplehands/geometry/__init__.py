@@ -4,6 +4,7 @@ trimesh and coacd are imported lazily inside :mod:`simplehands.geometry.mesh`.
 """
 
 from simplehands.geometry.catalog import make_object, parse_object_counts
+from simplehands.geometry.mesh import MeshObject
 from simplehands.geometry.objects import (
     PLASTIC_DENSITY,
     Box,
@@ -24,6 +25,7 @@ from simplehands.geometry.poses import (
     pose_invert,
     rotation_distance,
 )
+from simplehands.geometry.resting import RestingPose, merge_equivalent, resting_poses
 from simplehands.geometry.shapes import Shape
 from simplehands.geometry.symmetry import SymmetryGroup, box_symmetry, prism_symmetry
 
@@ -33,8 +35,10 @@ __all__ = [
     "Capsule",
     "ConvexPolygon",
     "Cylinder",
+    "MeshObject",
     "ObjectSpec",
     "Prism",
+    "RestingPose",
     "Shape",
     "Sphere",
     "SymmetryGroup",
@@ -43,11 +47,13 @@ __all__ = [
     "canonical_quat",
     "make_object",
     "make_pose",
+    "merge_equivalent",
     "object_from_dict",
     "parse_object_counts",
     "pose_compose",
     "pose_error",
     "pose_invert",
     "prism_symmetry",
+    "resting_poses",
     "rotation_distance",
 ]
