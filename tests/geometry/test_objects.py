@@ -7,6 +7,8 @@ import math
 import numpy as np
 import pytest
 import trimesh
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from simplehands.errors import ParameterError
 from simplehands.geometry import (
@@ -154,3 +156,31 @@ def test_object_from_dict_rejects_unknown_kind() -> None:
     assert info.value.name == "object"
     with pytest.raises(ParameterError):
         object_from_dict({"kind": "sphere", "radius": 0.01, "colour": "red"})
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 100_000), height=st.floats(0.001, 0.05))
+def test_random_prisms_match_trimesh(seed: int, height: float) -> None:
+    from scipy.spatial import ConvexHull
+
+    pts = np.random.default_rng(seed).uniform(-0.03, 0.05, (9, 2))
+    poly = ConvexPolygon(pts[ConvexHull(pts).vertices])
+    obj = Prism(poly, height=height, density=DENSITY)
+    _check_against(obj, trimesh.Trimesh(vertices=obj.vertices).convex_hull, 1e-8)
+
+
+@settings(max_examples=30, deadline=None)
+@given(name=st.sampled_from(["sphere", "cylinder", "box", "capsule"]), s=st.floats(0.1, 10.0))
+def test_mass_properties_scale_like_length(name: str, s: float) -> None:
+    # Scaling every length by s multiplies the mass by s^3 and the inertia by s^5.
+    base = make_object(name)
+    d = base.to_dict()
+    for key in ("radius", "length"):
+        if key in d:
+            d[key] *= s
+    if "size" in d:
+        d["size"] = [x * s for x in d["size"]]
+    scaled = object_from_dict(d)
+    assert scaled.mass == pytest.approx(base.mass * s**3, rel=1e-12)
+    np.testing.assert_allclose(scaled.inertia, base.inertia * s**5, rtol=1e-12, atol=0.0)
+    assert scaled.bounding_radius == pytest.approx(base.bounding_radius * s, rel=1e-12)

@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from simplehands.geometry import SymmetryGroup, box_symmetry, make_object, prism_symmetry
 from simplehands.geometry.poses import (
@@ -157,3 +159,31 @@ def test_prism_group_in_pose_error() -> None:
     flip = make_pose([0, 0, 0], quat_from_axis_angle(np.array([1.0, 0, 0]), math.pi))
     _, ang = pose_error(IDENTITY_POSE, flip, g)
     assert ang == pytest.approx(math.pi)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    name=st.sampled_from(["trivial", "box D2", "cube O", "hexagon D6", "cylinder", "so2 no flip"]),
+    seed=st.integers(0, 100_000),
+)
+def test_distance_modulo_symmetry_is_a_metric(name: str, seed: int) -> None:
+    # The distance between classes {R g} is a metric on the quotient: symmetric, zero on
+    # the diagonal, and obeying the triangle inequality.
+    group = GROUPS[name]
+    q = random_quat(3, rng=np.random.default_rng(seed))
+    d01 = rotation_distance(q[0], q[1], group)
+    d12 = rotation_distance(q[1], q[2], group)
+    d02 = rotation_distance(q[0], q[2], group)
+    assert d01 == pytest.approx(rotation_distance(q[1], q[0], group), abs=1e-9)
+    assert rotation_distance(q[0], q[0], group) < 1e-6
+    assert d02 <= d01 + d12 + 1e-9
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 100_000))
+def test_compose_is_associative(seed: int) -> None:
+    a, b, c = _random_poses(3, seed)
+    left = pose_compose(pose_compose(a, b), c)
+    right = pose_compose(a, pose_compose(b, c))
+    d, ang = pose_error(left, right)
+    assert d < 1e-12 and ang < 1e-7

@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from simplehands.errors import ParameterError
 from simplehands.geometry.rotations import (
+    cross,
     matrix_to_quat,
     quat_angle,
     quat_between_vectors,
@@ -120,11 +121,12 @@ def rotation_distance(q_a: ArrayLike, q_b: ArrayLike, symmetry: SymmetryGroup) -
     if symmetry.continuous == "so2":
         assert symmetry.axis is not None
         e = np.asarray(symmetry.axis)
-        c = np.sum(quat_rotate(qa, e) * quat_rotate(qb, e), axis=-1)
+        ea, eb = quat_rotate(qa, e), quat_rotate(qb, e)
+        c = np.sum(ea * eb, axis=-1)
         if symmetry.has_flip:
             c = np.abs(c)
         # arccos loses precision near 1; atan2 of |cross| and dot keeps it.
-        s = np.linalg.norm(np.cross(quat_rotate(qa, e), quat_rotate(qb, e)), axis=-1)
+        s = np.linalg.norm(cross(ea, eb), axis=-1)
         return np.asarray(np.arctan2(s, c))
     rel = quat_multiply(quat_conjugate(qa), qb)  # R_a^T R_b
     cand = quat_multiply(rel[..., None, :], symmetry.quats)  # (..., k, 4)

@@ -43,8 +43,8 @@ def quat_multiply(q1: ArrayLike, q2: ArrayLike) -> FloatArray:
     """Hamilton product ``q1 * q2`` (apply ``q2`` first, then ``q1``), ``(..., 4)``."""
     a = _as_quat(q1, "q1")
     b = _as_quat(q2, "q2")
-    w1, x1, y1, z1 = np.moveaxis(a, -1, 0)
-    w2, x2, y2, z2 = np.moveaxis(b, -1, 0)
+    w1, x1, y1, z1 = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
+    w2, x2, y2, z2 = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
     return np.stack(
         [
             w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
@@ -72,6 +72,18 @@ def quat_canonical_sign(q: ArrayLike) -> FloatArray:
     return np.asarray(np.where(lead < 0.0, -a, a))
 
 
+def cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    """``a x b`` over the last axis, ``(..., 3)``; spelled out: ``np.cross`` costs ~20 us a call."""
+    return np.stack(
+        [
+            a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+            a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+            a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0],
+        ],
+        axis=-1,
+    )
+
+
 def quat_rotate(q: ArrayLike, v: ArrayLike) -> FloatArray:
     """Rotate vectors ``v`` (..., 3) by unit quaternions ``q`` (..., 4)."""
     a = _as_quat(q)
@@ -79,14 +91,14 @@ def quat_rotate(q: ArrayLike, v: ArrayLike) -> FloatArray:
     w = a[..., :1]
     u = a[..., 1:]
     # v' = v + 2 w (u x v) + 2 u x (u x v), the expanded form of q v q*.
-    t = 2.0 * np.cross(u, vec)
-    return np.asarray(vec + w * t + np.cross(u, t))
+    t = 2.0 * cross(u, vec)
+    return np.asarray(vec + w * t + cross(u, t))
 
 
 def quat_to_matrix(q: ArrayLike) -> FloatArray:
     """Rotation matrices ``(..., 3, 3)`` of unit quaternions ``(..., 4)``."""
     a = _as_quat(q)
-    w, x, y, z = np.moveaxis(a, -1, 0)
+    w, x, y, z = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
     m = np.stack(
         [
             1 - 2 * (y * y + z * z),
@@ -235,12 +247,12 @@ def quat_between_vectors(a: ArrayLike, b: ArrayLike) -> FloatArray:
     v = v / np.linalg.norm(v, axis=-1, keepdims=True)
     u, v = np.broadcast_arrays(u, v)
     w = 1.0 + np.sum(u * v, axis=-1, keepdims=True)
-    xyz = np.cross(u, v)
+    xyz = cross(u, v)
     # Antipodal case: any axis perpendicular to u works; pick one deterministically.
     idx = np.argmin(np.abs(u), axis=-1)
     e = np.zeros_like(u)
     np.put_along_axis(e, idx[..., None], 1.0, axis=-1)
-    perp = np.cross(u, e)
+    perp = cross(u, e)
     perp = perp / np.linalg.norm(perp, axis=-1, keepdims=True)
     anti = w < 1e-12
     q = np.where(anti, np.concatenate([np.zeros_like(w), perp], -1), np.concatenate([w, xyz], -1))
