@@ -31,6 +31,12 @@ COLUMNS: tuple[tuple[str, pa.DataType, str, str], ...] = (
     ("object_count", pa.int32(), "1", "number of objects in the scene"),
     ("encoders", pa.list_(pa.float64()), "rad", "finger joint encoder values, one per finger"),
     ("actuator", pa.float64(), "rad", "actuator coordinate at the end of the grasp"),
+    (
+        "encoders_before",
+        pa.list_(pa.float64()),
+        "rad",
+        "refine generator: the kinematic encoders before refinement",
+    ),
     ("final_poses", pa.list_(_POSE), "m, 1", "final pose of every object in the hand frame"),
     ("held", pa.list_(pa.bool_()), "1", "per object: lifted with the hand and touching it"),
     ("n_held", pa.int32(), "1", "number of objects held"),

@@ -49,7 +49,9 @@ def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict
         "final_poses": [[float(v) for v in p] for p in poses],
         "held": [bool(h) for h in outcome.held],
         "n_held": n_held,
-        "final_pose": [float(v) for v in poses[int(np.argmax(outcome.held))]] if n_held == 1 else None,
+        "final_pose": [float(v) for v in poses[int(np.argmax(outcome.held))]]
+        if n_held == 1
+        else None,
         "contacts": [],
         "success": n_held == 1,
         "energy": None,
