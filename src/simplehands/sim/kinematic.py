@@ -22,6 +22,8 @@ from numpy.typing import NDArray
 ANGLE_TOL = 1e-7
 #: Coarse sweep steps between the open angle and the closing limit.
 SWEEP_STEPS = 48
+#: Half-width of the bracket tried around a guessed contact angle (rad).
+GUESS_WIDTH = 0.02
 #: Distances are only resolved up to this far (m); beyond it a finger is "clear".
 DIST_MAX = 1.0
 
@@ -125,13 +127,21 @@ class KinematicHand:
                 best = min(best, dist)
         return float(best)
 
-    def close(self, pose_in_hand: NDArray[np.float64]) -> KinematicGrasp:
-        """Close every finger onto the object at ``pose_in_hand``."""
+    def close(
+        self, pose_in_hand: NDArray[np.float64], guess: NDArray[np.float64] | None = None
+    ) -> KinematicGrasp:
+        """Close every finger onto the object at ``pose_in_hand``.
+
+        ``guess`` (N,) are angles expected near the answer (a nearby pose's): each
+        finger's contact is then bracketed around its guess before the full sweep, which
+        gives the same first contact with far fewer collision queries.
+        """
         self.set_object_pose(np.asarray(pose_in_hand, dtype=np.float64))
         angles = np.full(self.n_fingers, self.close_limit)
         touching = np.zeros(self.n_fingers, dtype=bool)
         for i in range(self.n_fingers):
-            angles[i], touching[i] = self._close_finger(i)
+            found = None if guess is None else self._bracket(i, float(guess[i]))
+            angles[i], touching[i] = found if found is not None else self._close_finger(i)
         # Every finger at its final angle, for the contact points.
         for i, a in enumerate(angles):
             self.data.qpos[self._qadr[i]] = a
@@ -151,6 +161,32 @@ class KinematicHand:
                 points.append((point - p_wh) @ r_wh)
         return KinematicGrasp(angles, touching, np.asarray(points).reshape(-1, 3))
 
+    def _bracket(self, i: int, guess: float) -> tuple[float, bool] | None:
+        """First contact near ``guess``, or ``None`` to fall back to the full sweep.
+
+        The bracket [guess - w, guess + w] must be clear at its low end and touching at
+        its high end, and the low end must be clear all the way from the open angle
+        (checked on the coarse sweep grid), so the contact found is the first one.
+        """
+        width = GUESS_WIDTH
+        lo, hi = max(guess - width, self.open_angle), min(guess + width, self.close_limit)
+        if self._distance(i, lo) <= 0.0 or self._distance(i, hi) > 0.0:
+            return None
+        for a in np.linspace(self.open_angle, lo, SWEEP_STEPS // 8 + 1)[:-1]:
+            if self._distance(i, float(a)) <= 0.0:
+                return None
+        return self._bisect(i, lo, hi), True
+
+    def _bisect(self, i: int, lo: float, hi: float) -> float:
+        while hi - lo > ANGLE_TOL:
+            mid = 0.5 * (lo + hi)
+            if self._distance(i, mid) <= 0.0:
+                hi = mid
+            else:
+                lo = mid
+        self.data.qpos[self._qadr[i]] = lo
+        return lo
+
     def _close_finger(self, i: int) -> tuple[float, bool]:
         lo = self.open_angle
         if self._distance(i, lo) <= 0.0:
@@ -162,15 +198,7 @@ class KinematicHand:
         else:
             self.data.qpos[self._qadr[i]] = self.close_limit
             return self.close_limit, False
-        hi = float(hi)
-        while hi - lo > ANGLE_TOL:
-            mid = 0.5 * (lo + hi)
-            if self._distance(i, mid) <= 0.0:
-                hi = mid
-            else:
-                lo = mid
-        self.data.qpos[self._qadr[i]] = lo
-        return lo, True
+        return self._bisect(i, lo, float(hi)), True
 
 
 def _under(m: mujoco.MjModel, body: int, ancestor: int) -> bool:

@@ -90,6 +90,7 @@ def build_table(
     out = Path(out_dir)
     if workers is not None and (isinstance(workers, bool) or workers < 0):
         raise ParameterError("--workers", workers, "an integer >= 0")
+    validate_spec(spec)
     state = inspect_out_dir(out, spec)
     if state.complete and not resume:
         raise SimpleHandsError(
@@ -126,6 +127,31 @@ def build_table(
         held_counts=dict(held),
         seconds=time.perf_counter() - t0,
     )
+
+
+def validate_spec(spec: TableSpec) -> None:
+    """Check everything a worker will need, before any work starts.
+
+    The objects and the hand are built once here, so an unknown object, a bad size or
+    an invalid hand setting is reported in one line instead of failing every task.
+    """
+    from simplehands.tables.chunk import resolve_generator
+
+    try:
+        resolve_generator(spec.generator)
+    except (ImportError, AttributeError) as exc:
+        raise ParameterError(
+            "generator", spec.generator, f"an importable generator ({exc})"
+        ) from None
+    if spec.generator in ("dynamic", "kinematic", "refine"):
+        from simplehands.tables.generators.common import hand_of, objects_of
+
+        hand_of(spec)
+        objects = objects_of(spec)
+        if spec.scene != "bin" and sum(n for _, n in objects) != 1:
+            raise ParameterError(
+                "objects", spec.objects, f"exactly one object for the {spec.scene} scene"
+            )
 
 
 def _run_on_dask(

@@ -45,7 +45,7 @@ class Progress:
         self.log_interval = log_interval
         self.done = 0
         self.start = time.perf_counter()
-        self._last = 0.0
+        self._last = self.start
 
     def update(self, n: int) -> None:
         """Add ``n`` finished units."""

@@ -34,6 +34,8 @@ STEP_XY = (1e-3, 5e-5)
 STEP_PSI = (0.05, 2.5e-3)
 #: Temperatures relative to the finger stiffness k_f (J): k_f (0.01 rad)^2 ... k_f 1e-7.
 TEMPERATURE = (1e-4, 1e-7)
+#: Nelder-Mead iterations of the final polish (each one or two closures).
+POLISH_ITERATIONS = 120
 #: Finite-difference steps of the stability check's Hessian (m, m, rad).
 HESS_STEP = np.array([2e-5, 2e-5, 5e-4])
 #: Energy changes below this (relative) along a turn mean the turn is a symmetry.
@@ -70,13 +72,17 @@ def planar_pose(base: NDArray[np.float64], q: NDArray[np.float64]) -> NDArray[np
 
 
 def spring_energy(
-    hand: SimpleHandSpec, kh: kinematic.KinematicHand, pose: NDArray[np.float64]
-) -> float:
-    """Spring energy with the object at ``pose``; +inf if a finger misses it."""
-    grasp = kh.close(pose)
+    hand: SimpleHandSpec,
+    kh: kinematic.KinematicHand,
+    pose: NDArray[np.float64],
+    guess: NDArray[np.float64] | None = None,
+) -> tuple[float, NDArray[np.float64]]:
+    """Spring energy with the object at ``pose`` (+inf if a finger misses it), and the
+    finger stops (a guess for the next nearby pose)."""
+    grasp = kh.close(pose, guess)
     if not np.all(grasp.touching):
-        return math.inf
-    return spring_equilibrium(hand, grasp.angles).energy
+        return math.inf, grasp.angles
+    return spring_equilibrium(hand, grasp.angles).energy, grasp.angles
 
 
 def refine(
@@ -93,8 +99,13 @@ def refine(
     energy changes; the returned energies are spring energies.
     """
 
+    last: list[NDArray[np.float64] | None] = [None]
+
     def energy(q: NDArray[np.float64]) -> float:
-        return spring_energy(hand, kh, planar_pose(start, q))
+        e, angles = spring_energy(hand, kh, planar_pose(start, q), last[0])
+        if math.isfinite(e):
+            last[0] = angles  # candidates stay close: warm-start the next closure
+        return e
 
     q = np.zeros(3)
     e = e0 = energy(q)

@@ -1,0 +1,160 @@
+"""The table and localize commands end to end on small real tables."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from simplehands.cli.main import cli
+
+#: Refined samples per table: ~0.25 s each, built on two workers.
+SAMPLES = 60
+
+
+def invoke(*args: str) -> tuple[int, str]:
+    result = CliRunner().invoke(cli, list(args))
+    return result.exit_code, result.output
+
+
+def run(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "simplehands.cli.main", *args],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+
+
+@pytest.fixture(scope="module")
+def tables(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
+    root = tmp_path_factory.mktemp("tables")
+    paths = []
+    for seed in (1, 2):
+        out = root / f"prism{seed}"
+        code, text = invoke(
+            *("table", "build", "--object", "prism345", "--scene", "palm"),
+            *("--generator", "refine", "--samples", str(SAMPLES), "--chunk-size", "10"),
+            *("--seed", str(seed), "--workers", "2", "--out", str(out), "--json"),
+        )
+        assert code == 0, text
+        assert json.loads(text)["samples"] == SAMPLES
+        paths.append(out)
+    return paths[0], paths[1]
+
+
+def test_table_info(tables: tuple[Path, Path]) -> None:
+    code, text = invoke("table", "info", str(tables[0]), "--json")
+    assert code == 0, text
+    info = json.loads(text)
+    assert info["samples"] == SAMPLES
+    assert sum(info["status_counts"].values()) == SAMPLES
+    assert sum(info["held_counts"].values()) == SAMPLES
+    assert info["objects"] == {"prism345": SAMPLES}
+    # Refinement collapses each pose class to (nearly) one point in encoder space.
+    classes = info["pose_classes"]["classes"]
+    assert classes
+    for c in classes:
+        assert c["encoder_spread"] < 0.1 * c["encoder_spread_before"]
+
+
+def test_table_plot(tables: tuple[Path, Path], tmp_path: Path) -> None:
+    code, text = invoke("table", "plot", str(tables[0]), "--out", str(tmp_path / "t.png"))
+    assert code == 0, text
+    assert (tmp_path / "t.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_localize_fit_predict_eval_ambiguity(tables: tuple[Path, Path], tmp_path: Path) -> None:
+    model = tmp_path / "m.npz"
+    code, text = invoke("localize", "fit", str(tables[0]), "--out", str(model), "--json")
+    assert code == 0, text
+    assert json.loads(text)["pose_classes"] >= 1
+    code, text = invoke(
+        "localize",
+        "eval",
+        "--train",
+        str(tables[0]),
+        "--test",
+        str(tables[1]),
+        "--json",
+        "--plot",
+        str(tmp_path / "plots"),
+    )
+    assert code == 0, text
+    result = json.loads(text)
+    for key in (
+        "singulation_accuracy",
+        "pose_class_accuracy",
+        "accept_precision",
+        "coverage",
+        "pose_error_mm_p50",
+        "pose_error_deg_p50",
+        "confusion",
+    ):
+        assert key in result
+    assert len(list((tmp_path / "plots").glob("*.png"))) == 3
+    code, text = invoke("localize", "ambiguity", str(tables[0]), "--json")
+    assert code == 0, text
+    assert "pairs" in json.loads(text)
+    code, text = invoke(
+        "localize",
+        "predict",
+        str(model),
+        "--encoders",
+        "0.9",
+        "--encoders",
+        "0.8",
+        "--encoders",
+        "1.0",
+        "--actuator",
+        "1.2",
+        "--json",
+    )
+    assert code == 0, text
+    assert set(json.loads(text)) >= {"count", "pose_class", "confidence", "accept", "pose"}
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["table", "build", "--samples", "0", "--out", "x"], "samples"),
+        (["table", "build", "--scene", "moon", "--out", "x"], "scene"),
+        (
+            [
+                "table",
+                "build",
+                "--object",
+                "teapot",
+                "--generator",
+                "kinematic",
+                "--samples",
+                "1",
+                "--workers",
+                "0",
+                "--out",
+                "OUT",
+            ],
+            "object",
+        ),
+        (["table", "info", "no/such/dir"], "table"),
+    ],
+)
+def test_bad_input_one_line_exit_2(args: list[str], needle: str, tmp_path: Path) -> None:
+    args = [str(tmp_path / "o") if a == "OUT" else a for a in args]
+    proc = run(*args)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.count("\n") == 1 and needle in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_predict_wrong_length_exit_2(tables: tuple[Path, Path], tmp_path: Path) -> None:
+    model = tmp_path / "m.npz"
+    assert invoke("localize", "fit", str(tables[0]), "--out", str(model))[0] == 0
+    proc = run("localize", "predict", str(model), "--encoders", "0.9", "--actuator", "1")
+    assert proc.returncode == 2 and "--encoders" in proc.stderr
+    proc = run("localize", "predict", str(tmp_path / "nope.npz"), "--encoders", "1")
+    assert proc.returncode == 2 and "model" in proc.stderr
