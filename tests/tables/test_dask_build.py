@@ -86,3 +86,22 @@ def test_resume_after_killing_the_build(tmp_path: Path) -> None:
     ids = table.column("sample_id").to_pylist()
     assert sorted(ids) == list(range(200))
     assert len(set(ids)) == 200
+
+
+def test_build_on_an_existing_scheduler(tmp_path: Path) -> None:
+    # --scheduler joins a running cluster (here a local one, as a SLURM or SSH
+    # deployment would provide); the data equal the in-process build's.
+    import logging
+
+    from distributed import LocalCluster
+
+    with LocalCluster(
+        n_workers=1, threads_per_worker=1, dashboard_address=None, silence_logs=logging.ERROR
+    ) as cluster:
+        report = build_table(
+            spec(), tmp_path / "c", scheduler=cluster.scheduler_address, progress=False
+        )
+    remote, _ = load(report.out_dir)
+    local, _ = load(build_table(spec(), tmp_path / "l", workers=0, progress=False).out_dir)
+    cols = list(NONDETERMINISTIC)
+    assert remote.drop_columns(cols).equals(local.drop_columns(cols))
