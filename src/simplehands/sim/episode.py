@@ -82,6 +82,8 @@ def physics_for(hand: SimpleHandSpec, scene: SceneSpec) -> Physics:
     if ph is None:
         ph = Physics(hand, scene)
     else:
+        # Same model; the scene may still differ in what is not compiled (placements).
+        ph.scene = scene
         ph.reset()
     _PHYSICS[key] = ph  # most recently used last
     while len(_PHYSICS) > _PHYSICS_MAX:
@@ -174,11 +176,25 @@ def _reach(runner: Runner, ep: EpisodeSpec) -> None:
 
 
 def _settle(runner: Runner, ep: EpisodeSpec, start: float) -> bool:
+    """Run until the quasi-static detector fires (True) or its timeout (False).
+
+    Speeds are displacements over one chunk divided by its duration: mean speeds,
+    which frictional stick-slip chatter (instantaneous spikes of 0.1 rad/s while the
+    encoders creep by microradians) does not keep above the thresholds.
+    """
     ph = runner.physics
     det = SettleDetector(ep.settle, start)
+    prev = [ph.settle_sample(), ph.time]
 
     def done() -> bool:
-        return det.update(ph.time, *ph.speeds())
+        (a0, p0), t0 = prev
+        a1, p1 = ph.settle_sample()
+        dt = max(ph.time - t0, 1e-12)
+        prev[:] = [(a1, p1), ph.time]
+        joint = float(np.max(np.abs(a1 - a0), initial=0.0)) / dt
+        moved = np.linalg.norm(p1 - p0, axis=1)
+        linear = float(np.max(moved[np.isfinite(moved)], initial=0.0)) / dt
+        return det.update(ph.time, joint, linear)
 
     return runner.run_until(done, start - ph.time + ep.settle.timeout)
 

@@ -90,9 +90,9 @@ class Physics:
         wrist_body = m.body("wrist").id
         hand_bodies = {b for b in range(m.nbody) if _is_under(m, b, wrist_body)}
         self._hand_geoms = np.array([g for g in range(m.ngeom) if m.geom_bodyid[g] in hand_bodies])
-        self._hand_rot_dofs = np.array(
+        self._hand_rot_qpos = np.array(
             [
-                m.jnt_dofadr[j]
+                m.jnt_qposadr[j]
                 for j in range(m.njnt)
                 if m.jnt_bodyid[j] in hand_bodies and m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE
             ]
@@ -259,20 +259,24 @@ class Physics:
         geom = np.asarray(d.contact.geom[: d.ncon])
         return bool(np.any(self._is_hand_geom[geom]))
 
-    def speeds(self) -> tuple[float, float]:
-        """Settle-detector speeds: max hinge speed of the hand (rad/s), and max of the
-        wrist's linear speed and the speed of every object touching the hand (m/s)."""
+    def settle_sample(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Positions the settle detector differentiates over a chunk.
+
+        Returns
+        -------
+        angles : (h,) float, rad
+            Every hinge of the hand (fingers, shaft, wrist yaw).
+        points : (1 + n, 3) float, m
+            The palm origin, then every object that touches the hand (NaN rows for
+            objects that do not, so they never count as moving).
+        """
         d = self._d
-        qvel = d.qvel
-        joint = (
-            float(np.max(np.abs(qvel[self._hand_rot_dofs]))) if self._hand_rot_dofs.size else 0.0
-        )
-        linear = float(np.max(np.abs(qvel[self._wrist_v[:3]])))
+        angles = np.array(d.qpos[self._hand_rot_qpos])
         touching, _ = self.contacts()
-        for k in np.nonzero(touching)[0]:
-            v = self._obj_v[k]
-            linear = max(linear, float(np.linalg.norm(qvel[v : v + 3])))
-        return joint, linear
+        pts = np.full((1 + self.n_objects, 3), np.nan)
+        pts[0] = d.xpos[self._palm]
+        pts[1:][touching] = d.xpos[self._obj_body[touching]]
+        return angles, pts
 
     def divergence(self, penetration_tol: float) -> str:
         """Why the simulation has diverged ('' if it has not)."""

@@ -45,6 +45,10 @@ def drop_objects(runner: Runner, *, rng: np.random.Generator, settle_time: float
     objs = scene.object_list()
     ph.teleport_wrist((0.0, 0.0, PARK_HEIGHT, 0.0))
     placed: list[tuple[np.ndarray, float]] = []
+    if scene.placements is not None:
+        for k, pose in enumerate(scene.placements):
+            ph.set_object_pose(k, pose[:3], pose[3:])
+        objs = ()
     for k, obj in enumerate(objs):
         br = float(obj.bounding_radius)
         half = max(w - br, 0.0)

@@ -61,6 +61,11 @@ class SceneSpec:
         MuJoCo step.
     bin_half_width, bin_wall_height : float, m
         Inner half-width and wall height of the square bin.
+    placements : tuple of (7,) float, optional
+        Start poses ``[x, y, z, qw, qx, qy, qz]`` (world, m) of every object, for
+        constructed cases: instead of the bin's random drop (the objects still settle
+        before the grasp) or the single object's default place (then ``table`` and
+        ``palm`` may hold several objects).
     """
 
     kind: str = "table"
@@ -71,6 +76,7 @@ class SceneSpec:
     timestep: float = 0.002  # (tuned) FACTS.md: 2 ms steps for this hand
     bin_half_width: float = 0.1  # (real) a 20 cm tote
     bin_wall_height: float = 0.06  # (real)
+    placements: tuple[tuple[float, ...], ...] | None = None
     _names: tuple[str, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -80,7 +86,7 @@ class SceneSpec:
         if any(n < 1 for _, n in objects):
             raise ParameterError("objects", self.objects, "a count >= 1 for every object")
         total = sum(n for _, n in objects)
-        if self.kind in ("table", "palm") and total != 1:
+        if self.kind in ("table", "palm") and total != 1 and self.placements is None:
             raise ParameterError("objects", total, f"exactly one object in the {self.kind} scene")
         if self.kind == "bin" and not 1 <= total <= 40:
             raise ParameterError("objects", total, "1 to 40 objects in the bin")
@@ -99,6 +105,13 @@ class SceneSpec:
             raise ParameterError("timestep", self.timestep, "a step of at most 0.01 s")
         check_positive("bin_half_width", self.bin_half_width)
         check_positive("bin_wall_height", self.bin_wall_height)
+        if self.placements is not None:
+            pl = tuple(tuple(float(v) for v in p) for p in self.placements)
+            if len(pl) != total or any(len(p) != 7 or not all(np.isfinite(p)) for p in pl):
+                raise ParameterError(
+                    "placements", self.placements, f"{total} poses of 7 finite numbers"
+                )
+            object.__setattr__(self, "placements", pl)
         names = tuple(f"obj_{k}" for k in range(total))
         object.__setattr__(self, "_names", names)
 
@@ -125,6 +138,7 @@ class SceneSpec:
             "timestep": self.timestep,
             "bin_half_width": self.bin_half_width,
             "bin_wall_height": self.bin_wall_height,
+            "placements": None if self.placements is None else [list(p) for p in self.placements],
         }
 
 
@@ -225,6 +239,12 @@ def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
         mount = (0.0, 0.0, _start_height(hand, h))
         palm_down = True
 
+    if scene.placements is not None and scene.kind != "bin":
+        bodies, assets = [], []
+        for k, (obj, pose) in enumerate(zip(objs, scene.placements, strict=True)):
+            om = object_mjcf(obj, f"obj_{k}", pos=pose[:3], quat=pose[3:], friction=scene.friction)
+            bodies.append(om.body)
+            assets.append(om.assets)
     hm = hand_mjcf(hand, mount=mount, palm_quat=PALM_DOWN if palm_down else PALM_UP)
     env_contact = (
         'condim="1" friction="0 0 0"'

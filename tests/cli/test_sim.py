@@ -1,0 +1,109 @@
+"""``simplehands sim ...``: JSON results, the exported model, one-line errors."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from simplehands.cli.main import cli
+from simplehands.geometry import make_object
+from simplehands.hands import SimpleHandSpec
+from simplehands.sim.physics import compile_model
+from simplehands.sim.scene import SceneSpec, scene_mjcf
+
+
+def invoke(*args: str) -> dict:  # type: ignore[type-arg]
+    result = CliRunner().invoke(cli, ["sim", *args], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    return json.loads(result.output)  # exactly one JSON object
+
+
+def run(*args: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "simplehands.cli.main", "sim", *args],
+        capture_output=True,
+        text=True,
+        check=False,
+        env=env,
+    )
+
+
+def test_grasp_json_has_the_documented_keys() -> None:
+    out = invoke("grasp", "--object", "sphere", "--radius", "0.03", "--json")
+    for key in ("encoders", "held", "object_poses", "status", "steps", "sim_time", "wall_time"):
+        assert key in out
+    assert out["status"] == "ok"
+    assert out["held"] == [True]
+    assert len(out["encoders"]) == 3
+    assert len(out["object_poses"][0]) == 7
+    assert out["hand"]["palm_radius"] == 0.05
+    assert out["hand"]["finger_radius"] == 0.005
+
+
+def test_palm_scene_three_spring_offsets() -> None:
+    out = invoke(
+        "grasp", "--scene", "palm", "--radius", "0.035", "--offset-xy", "0.002", "0",
+        "--coupling", "three-spring", "--finger-offset", "1.5708", "--json",
+    )
+    assert out["hand"]["coupling"] == "three-spring"
+    assert out["hand"]["finger_offset"] == 1.5708
+    assert out["held"] == [True]
+    # The large sphere returns to the centre (Fig. 5, stable side).
+    assert abs(out["object_poses"][0][0]) < 1e-3
+
+
+def test_bin_json() -> None:
+    out = invoke("bin", "--objects", "cylinder:3", "--seed", "2", "--json")
+    assert out["scene"]["kind"] == "bin"
+    assert len(out["held"]) == 3
+    assert out["status"] in ("ok", "timeout")
+
+
+def test_export_writes_the_exact_model(tmp_path: Path) -> None:
+    path = tmp_path / "scene.xml"
+    out = invoke("export", "--radius", "0.025", "--out", str(path), "--json")
+    assert out["out"] == str(path)
+    expected = scene_mjcf(
+        SimpleHandSpec(), SceneSpec(kind="table", objects=((make_object("sphere", radius=0.025), 1),))
+    ).xml
+    assert path.read_text(encoding="utf-8") == expected
+    assert compile_model(path.read_text(encoding="utf-8")).nu == out["nu"]
+
+
+def test_video_and_frames(tmp_path: Path) -> None:
+    video, frames = tmp_path / "g.mp4", tmp_path / "frames"
+    out = invoke("grasp", "--scene", "palm", "--video", str(video), "--frames", str(frames), "--json")
+    assert video.stat().st_size > 1000
+    assert out["frames"] == len(list(frames.glob("frame_*.png"))) > 10
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["grasp", "--radius", "-0.01"], "radius"),
+        (["grasp", "--object", "teapot"], "teapot"),
+        (["grasp", "--object", "mesh:/no/such/file.stl"], "file.stl"),
+        (["bin", "--objects", "cylinder:0"], "cylinder"),
+        (["grasp", "--friction", "-1"], "friction"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(args: list[str], needle: str) -> None:
+    proc = run(*args)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.count("\n") == 1
+    assert needle in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_view_without_a_display_is_one_line_exit_2() -> None:
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    proc = run("view", env=env)
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1
+    assert "display" in proc.stderr

@@ -1,0 +1,116 @@
+"""The grasp episode: capture, held counts, determinism, statuses."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from simplehands.geometry import make_object, parse_object_counts
+from simplehands.hands import SimpleHandSpec
+from simplehands.sim import EpisodeSpec, SceneSpec, SettleCriteria, run_grasp
+from simplehands.sim.physics import compile_model
+from simplehands.sim.scene import PALM_SCENE_HEIGHT
+
+#: A held sphere sits on the palm: its centre is r from the palm plane, within the
+#: contact softness (tens of micrometres at the hand's solref/solimp).
+SOFTNESS = 1e-4
+
+
+def rng(seed: int = 0) -> np.random.Generator:
+    return np.random.default_rng(seed)
+
+
+def test_frictionless_sphere_is_captured_from_the_table() -> None:
+    """Sec. 1.1 / Fig. 2: the default hand reaches from above, closes and lifts a
+    frictionless sphere; it ends centred on the palm, touching it."""
+    r = 0.03
+    hand = SimpleHandSpec()
+    scene = SceneSpec(kind="table", objects=((make_object("sphere", radius=r), 1),))
+    out = run_grasp(hand, scene, rng=rng())
+    assert out.status == "ok"
+    assert out.held.tolist() == [True]
+    pose = out.object_poses[0]
+    np.testing.assert_allclose(pose[:3], [0.0, 0.0, r], atol=SOFTNESS)
+    assert np.linalg.norm(pose[3:]) == pytest.approx(1.0)
+    assert out.steps > 0 and out.sim_time == pytest.approx(out.steps * 0.002)
+
+
+def test_a_missed_object_is_not_held() -> None:
+    scene = SceneSpec(
+        kind="table", objects=((make_object("sphere", radius=0.02), 1),), offset_xy=(0.3, 0.0)
+    )
+    out = run_grasp(SimpleHandSpec(), scene, rng=rng())
+    assert out.status == "ok"
+    assert out.n_held == 0
+
+
+@pytest.mark.parametrize(("n_on_palm", "expected"), [(2, [True, True]), (1, [True, False]), (0, [False, False])])
+def test_held_counts_in_constructed_cases(n_on_palm: int, expected: list[bool]) -> None:
+    """Two spheres in a cage of vertical fingers (close_limit 0) on the palm-up hand
+    are both lifted; a sphere on the floor far away is not. The count comes from
+    contacts and heights alone, so the cases test the bookkeeping exactly."""
+    r, h = 0.015, PALM_SCENE_HEIGHT
+    on = [(0.02, 0.0, h + r, 1.0, 0.0, 0.0, 0.0), (-0.02, 0.0, h + r, 1.0, 0.0, 0.0, 0.0)]
+    off = [(0.5, 0.0, r, 1.0, 0.0, 0.0, 0.0), (-0.5, 0.0, r, 1.0, 0.0, 0.0, 0.0)]
+    placements = tuple(on[:n_on_palm] + off[n_on_palm:])
+    scene = SceneSpec(
+        kind="palm", objects=((make_object("sphere", radius=r), 2),), placements=placements
+    )
+    out = run_grasp(SimpleHandSpec(close_limit=0.0), scene, rng=rng())
+    assert out.status == "ok"
+    assert out.held.tolist() == expected
+    assert out.n_held == n_on_palm
+
+
+def test_same_seed_same_outcome_and_batches_do_not_recompile() -> None:
+    hand = SimpleHandSpec()
+    scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:3"))
+    compile_model.cache_clear()
+    a = run_grasp(hand, scene, rng=rng(7))
+    b = run_grasp(hand, scene, rng=rng(7))
+    c = run_grasp(hand, scene, rng=rng(8))
+    assert a.same_physics(b)
+    assert not np.array_equal(a.object_poses, c.object_poses)
+    assert compile_model.cache_info().misses == 1
+
+
+def test_encoders_are_quantized_and_noisy_by_seed() -> None:
+    res = 2 * math.pi / 2**12
+    scene = SceneSpec(kind="palm", objects=((make_object("sphere", radius=0.035), 1),))
+    out = run_grasp(SimpleHandSpec(encoder_resolution=res), scene, rng=rng())
+    steps = out.encoders / res
+    np.testing.assert_allclose(steps, np.round(steps), atol=1e-9)
+    noisy = SimpleHandSpec(encoder_resolution=0.0, encoder_noise=0.01)
+    a = run_grasp(noisy, scene, rng=rng(1)).encoders
+    b = run_grasp(noisy, scene, rng=rng(2)).encoders
+    assert not np.array_equal(a, b)
+    assert np.max(np.abs(a - b)) < 0.1  # a few sigma of 0.01 rad
+
+
+def test_divergence_is_a_status_not_an_exception() -> None:
+    # Any resting contact is deeper than a nanometre: the checker must flag it.
+    scene = SceneSpec(kind="palm", objects=((make_object("sphere"), 1),))
+    out = run_grasp(SimpleHandSpec(), scene, rng=rng(), episode=EpisodeSpec(penetration_tol=1e-9))
+    assert out.status == "diverged"
+    assert "interpenetration" in out.detail
+    assert np.all(np.isnan(out.encoders))
+    assert out.n_held == 0
+
+
+def test_a_grasp_that_never_settles_times_out() -> None:
+    strict = SettleCriteria(joint_speed=1e-12, linear_speed=1e-12, dwell=0.1, timeout=0.2)
+    scene = SceneSpec(kind="palm", objects=((make_object("sphere", radius=0.012), 1),))
+    out = run_grasp(SimpleHandSpec(), scene, rng=rng(), episode=EpisodeSpec(settle=strict))
+    assert out.status == "timeout"
+    assert out.to_dict()["status"] == "timeout"
+
+
+def test_bin_with_preparatory_actions_runs() -> None:
+    scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:4"))
+    out = run_grasp(SimpleHandSpec(), scene, rng=rng(3), episode=EpisodeSpec(shake=True, sweep=True))
+    plain = run_grasp(SimpleHandSpec(), scene, rng=rng(3))
+    assert out.status in ("ok", "timeout")
+    assert out.steps > plain.steps  # shaking and sweeping took simulated time
+    assert out.object_poses.shape == (4, 7)
