@@ -88,6 +88,24 @@ def test_prism_groups(polygon: ConvexPolygon, order: int) -> None:
     assert all(_maps_onto_itself(prism.vertices, q) for q in g.quats)
 
 
+@pytest.mark.parametrize(
+    ("side_a", "side_b", "height", "order"),
+    [(0.02, 0.02, 0.02, 24), (0.02, 0.03, 0.02, 8), (0.02, 0.03, 0.03, 8), (0.02, 0.03, 0.01, 4)],
+)
+def test_prisms_that_are_boxes(side_a: float, side_b: float, height: float, order: int) -> None:
+    # A rectangle extruded to a height equal to one of its edges is a box with a square
+    # face: symmetries then also exchange a cap with a side. The rectangle is turned by
+    # 0.4 rad in the plane to check the conjugation into its own axes.
+    c, s = math.cos(0.4), math.sin(0.4)
+    rect = np.array([[0, 0], [side_a, 0], [side_a, side_b], [0, side_b]]) @ np.array(
+        [[c, s], [-s, c]]
+    )
+    prism = Prism(ConvexPolygon(rect), height=height)
+    g = prism.symmetry
+    assert g.order == order
+    assert all(_maps_onto_itself(prism.vertices, q) for q in g.quats)
+
+
 def test_345_prism_has_no_symmetry() -> None:
     assert make_object("prism345").symmetry.is_trivial
 

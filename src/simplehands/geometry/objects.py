@@ -357,7 +357,7 @@ class Prism(_Uniform):
 
     @property
     def symmetry(self) -> SymmetryGroup:
-        return prism_symmetry(self.polygon.vertices)
+        return prism_symmetry(self.polygon.vertices, self.height)
 
     def to_dict(self) -> dict[str, Any]:
         return {

@@ -285,21 +285,43 @@ def box_symmetry(size: ArrayLike) -> SymmetryGroup:
     return SymmetryGroup.from_matrices(np.array(keep), label={4: "D2", 8: "D4", 24: "O"}[n])
 
 
-def prism_symmetry(polygon_vertices: ArrayLike) -> SymmetryGroup:
+def prism_symmetry(polygon_vertices: ArrayLike, height: float | None = None) -> SymmetryGroup:
     """The proper symmetry group of a right prism over a polygon centred at the origin.
 
-    The prism spans ``z in [-h/2, h/2]``. A proper rotation maps it onto itself iff it is
-    either a rotation about z that maps the polygon onto itself (C_n for a regular
-    n-gon), or a half-turn about an in-plane axis through the origin along a mirror line
-    of the polygon (it mirrors the section and swaps the two caps). Found by trying every
-    vertex as the image of vertex 0. A scalene triangle gives the identity only.
+    The prism spans ``z in [-h/2, h/2]``. A symmetry maps caps to caps unless a cap is
+    congruent to a side face, which needs a rectangular section with ``h`` equal to one
+    of its edges: that prism is a box with two equal edges, handled by
+    :func:`box_symmetry` (given ``height``). Otherwise a proper rotation maps the prism
+    onto itself iff it is either a rotation about z that maps the polygon onto itself
+    (C_n for a regular n-gon), or a half-turn about an in-plane axis through the origin
+    along a mirror line of the polygon (it mirrors the section and swaps the two caps).
+    Found by trying every vertex as the image of vertex 0 (any symmetry maps vertices to
+    vertices). A scalene triangle gives the identity only.
 
     Parameters
     ----------
     polygon_vertices : (n, 2) float, m
         The section, its area centroid at the origin.
+    height : float, optional
+        The prism's height (m); needed only to recognise a prism that is a box with
+        a square face.
     """
     v = np.asarray(polygon_vertices, dtype=np.float64)
+    if height is not None and v.shape[0] == 4:
+        edges = np.roll(v, -1, axis=0) - v
+        lengths = np.linalg.norm(edges, axis=1)
+        right = (
+            np.abs(np.sum(edges * np.roll(edges, -1, axis=0), axis=1)) < VERTEX_RTOL * lengths**2
+        )
+        if np.all(right):
+            # A box with edges (a, b, h) along the rectangle's own axes (edge 0 at angle
+            # beta): conjugate the box group by the rotation rz(beta).
+            beta = math.atan2(edges[0, 1], edges[0, 0])
+            box = box_symmetry((lengths[0], lengths[1], height))
+            rz = quat_from_axis_angle(np.array([0.0, 0.0, 1.0]), beta)
+            rz_inv = rz * np.array([1.0, -1.0, -1.0, -1.0])
+            turned = quat_multiply(quat_multiply(rz, box.quats), rz_inv)
+            return SymmetryGroup(turned, label=box.label)
     scale = float(np.max(np.linalg.norm(v, axis=1)))
     tol = VERTEX_RTOL * scale
     ang = np.arctan2(v[:, 1], v[:, 0])
