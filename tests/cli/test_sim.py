@@ -48,8 +48,19 @@ def test_grasp_json_has_the_documented_keys() -> None:
 
 def test_palm_scene_three_spring_offsets() -> None:
     out = invoke(
-        "grasp", "--scene", "palm", "--radius", "0.035", "--offset-xy", "0.002", "0",
-        "--coupling", "three-spring", "--finger-offset", "1.5708", "--json",
+        "grasp",
+        "--scene",
+        "palm",
+        "--radius",
+        "0.035",
+        "--offset-xy",
+        "0.002",
+        "0",
+        "--coupling",
+        "three-spring",
+        "--finger-offset",
+        "1.5708",
+        "--json",
     )
     assert out["hand"]["coupling"] == "three-spring"
     assert out["hand"]["finger_offset"] == 1.5708
@@ -70,7 +81,8 @@ def test_export_writes_the_exact_model(tmp_path: Path) -> None:
     out = invoke("export", "--radius", "0.025", "--out", str(path), "--json")
     assert out["out"] == str(path)
     expected = scene_mjcf(
-        SimpleHandSpec(), SceneSpec(kind="table", objects=((make_object("sphere", radius=0.025), 1),))
+        SimpleHandSpec(),
+        SceneSpec(kind="table", objects=((make_object("sphere", radius=0.025), 1),)),
     ).xml
     assert path.read_text(encoding="utf-8") == expected
     assert compile_model(path.read_text(encoding="utf-8")).nu == out["nu"]
@@ -78,7 +90,9 @@ def test_export_writes_the_exact_model(tmp_path: Path) -> None:
 
 def test_video_and_frames(tmp_path: Path) -> None:
     video, frames = tmp_path / "g.mp4", tmp_path / "frames"
-    out = invoke("grasp", "--scene", "palm", "--video", str(video), "--frames", str(frames), "--json")
+    out = invoke(
+        "grasp", "--scene", "palm", "--video", str(video), "--frames", str(frames), "--json"
+    )
     assert video.stat().st_size > 1000
     assert out["frames"] == len(list(frames.glob("frame_*.png"))) > 10
 
@@ -99,6 +113,22 @@ def test_bad_input_is_one_line_exit_2(args: list[str], needle: str) -> None:
     assert proc.stderr.count("\n") == 1
     assert needle in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_a_mesh_without_volume_is_one_line_exit_2(tmp_path: Path) -> None:
+    import numpy as np
+    import trimesh
+
+    path = tmp_path / "flat.stl"
+    flat = trimesh.Trimesh(
+        vertices=np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0.0]]),
+        faces=[[0, 1, 2], [1, 3, 2]],
+    )
+    flat.export(path)
+    proc = run("grasp", "--object", f"mesh:{path}")
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1
+    assert "mesh" in proc.stderr
 
 
 def test_view_without_a_display_is_one_line_exit_2() -> None:

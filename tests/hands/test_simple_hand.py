@@ -99,5 +99,9 @@ def test_finger_kinematics_match_the_closed_form() -> None:
         tip_w = 2.0 * data.geom_xpos[g] - pivot_w  # the capsule's centre is mid-finger
         tip_h = r_wh.T @ (tip_w - p_wh)
         radial = hand.palm_radius - hand.finger_length * math.sin(th)
-        expected = [radial * math.cos(phi), radial * math.sin(phi), hand.finger_length * math.cos(th)]
+        expected = [
+            radial * math.cos(phi),
+            radial * math.sin(phi),
+            hand.finger_length * math.cos(th),
+        ]
         np.testing.assert_allclose(tip_h, expected, atol=KINEMATICS_TOL)

@@ -25,7 +25,9 @@ DRIFTED = 1e-2
 
 
 def _palm(hand: SimpleHandSpec, r: float, offset: tuple[float, float] = (0.0, 0.0)):  # type: ignore[no-untyped-def]
-    scene = SceneSpec(kind="palm", objects=((make_object("sphere", radius=r), 1),), offset_xy=offset)
+    scene = SceneSpec(
+        kind="palm", objects=((make_object("sphere", radius=r), 1),), offset_xy=offset
+    )
     return run_grasp(hand, scene, rng=np.random.default_rng(0))
 
 

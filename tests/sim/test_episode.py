@@ -46,7 +46,9 @@ def test_a_missed_object_is_not_held() -> None:
     assert out.n_held == 0
 
 
-@pytest.mark.parametrize(("n_on_palm", "expected"), [(2, [True, True]), (1, [True, False]), (0, [False, False])])
+@pytest.mark.parametrize(
+    ("n_on_palm", "expected"), [(2, [True, True]), (1, [True, False]), (0, [False, False])]
+)
 def test_held_counts_in_constructed_cases(n_on_palm: int, expected: list[bool]) -> None:
     """Two spheres in a cage of vertical fingers (close_limit 0) on the palm-up hand
     are both lifted; a sphere on the floor far away is not. The count comes from
@@ -109,7 +111,9 @@ def test_a_grasp_that_never_settles_times_out() -> None:
 
 def test_bin_with_preparatory_actions_runs() -> None:
     scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:4"))
-    out = run_grasp(SimpleHandSpec(), scene, rng=rng(3), episode=EpisodeSpec(shake=True, sweep=True))
+    out = run_grasp(
+        SimpleHandSpec(), scene, rng=rng(3), episode=EpisodeSpec(shake=True, sweep=True)
+    )
     plain = run_grasp(SimpleHandSpec(), scene, rng=rng(3))
     assert out.status in ("ok", "timeout")
     assert out.steps > plain.steps  # shaking and sweeping took simulated time

@@ -41,7 +41,9 @@ def test_scene_steps_one_second_without_warning(scene: SceneSpec, coupling: str)
 def test_objects_start_where_the_scene_says() -> None:
     r = 0.03
     sphere = make_object("sphere", radius=r)
-    palm = Physics(SimpleHandSpec(), SceneSpec(kind="palm", objects=((sphere, 1),), offset_xy=(0.01, -0.004)))
+    palm = Physics(
+        SimpleHandSpec(), SceneSpec(kind="palm", objects=((sphere, 1),), offset_xy=(0.01, -0.004))
+    )
     np.testing.assert_allclose(palm.object_poses_in_hand()[0, :3], [0.01, -0.004, r], atol=1e-12)
     assert palm.palm_pose()[0][2] == pytest.approx(PALM_SCENE_HEIGHT)
     table = Physics(SimpleHandSpec(), SceneSpec(kind="table", objects=((sphere, 1),)))
