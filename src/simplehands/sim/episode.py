@@ -9,6 +9,7 @@ simulation becomes ``status="diverged"``, never an exception.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -21,7 +22,7 @@ from simplehands.sim.outcome import GraspOutcome
 from simplehands.sim.physics import Physics
 from simplehands.sim.prep import drop_objects, shake_bin, sweep_bin
 from simplehands.sim.runner import Diverged, Runner
-from simplehands.sim.scene import SceneSpec, scene_mjcf
+from simplehands.sim.scene import SceneLayout, SceneSpec, scene_mjcf
 from simplehands.sim.settle import SettleCriteria, SettleDetector
 
 
@@ -55,7 +56,7 @@ class EpisodeSpec:
     lift_height: float = 0.1  # (real) clear of a 6 cm bin wall
     lift_speed: float = 0.2  # (real)
     settle: SettleCriteria = field(default_factory=SettleCriteria)
-    chunk_steps: int = 10  # (tuned) 20 ms control period
+    chunk_steps: int = 20  # (tuned) a 40 ms control period: ramps are integrated by MuJoCo
     penetration_tol: float = 0.01  # (tuned) a dropped object dents the floor ~2 mm
     bin_settle_time: float = 1.0  # (tuned) a 10-object drop stops bouncing in < 1 s
     shake: bool = False
@@ -75,12 +76,28 @@ _PHYSICS: dict[tuple[SimpleHandSpec, str], Physics] = {}
 _PHYSICS_MAX = 8
 
 
+_LAYOUTS: dict[int, tuple[SimpleHandSpec, SceneSpec, SceneLayout]] = {}
+
+
+def _layout(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
+    """The scene's MJCF, remembered for the same scene object (a batch's usual case)."""
+    hit = _LAYOUTS.get(id(scene))
+    if hit is not None and hit[1] is scene and hit[0] == hand:
+        return hit[2]
+    layout = scene_mjcf(hand, scene)
+    if len(_LAYOUTS) >= _PHYSICS_MAX:
+        _LAYOUTS.clear()
+    _LAYOUTS[id(scene)] = (hand, scene, layout)
+    return layout
+
+
 def physics_for(hand: SimpleHandSpec, scene: SceneSpec) -> Physics:
     """A reset :class:`Physics` for (hand, scene), reused across calls."""
-    key = (hand, scene_mjcf(hand, scene).xml)
+    layout = _layout(hand, scene)
+    key = (hand, layout.xml)
     ph = _PHYSICS.pop(key, None)
     if ph is None:
-        ph = Physics(hand, scene)
+        ph = Physics(hand, scene, layout)
     else:
         # Same model; the scene may still differ in what is not compiled (placements).
         ph.scene = scene
@@ -98,6 +115,7 @@ def run_grasp(
     rng: np.random.Generator,
     episode: EpisodeSpec | None = None,
     recorder: Callable[[Physics], None] | None = None,
+    trace: list[object] | None = None,
 ) -> GraspOutcome:
     """One blind grasp: reach, close, settle, withdraw, settle.
 
@@ -110,6 +128,8 @@ def run_grasp(
     episode : EpisodeSpec, optional
     recorder : callable, optional
         ``recorder(physics)`` after every control chunk (frames for a video).
+    trace : list, optional
+        Collects the state before every chunk (benchmarks replay it).
 
     Returns
     -------
@@ -118,7 +138,7 @@ def run_grasp(
     ep = episode or EpisodeSpec()
     t_wall = time.perf_counter()
     physics = physics_for(hand, scene)
-    runner = Runner(physics, ep.chunk_steps, ep.penetration_tol, recorder)
+    runner = Runner(physics, ep.chunk_steps, ep.penetration_tol, recorder, trace)
     status, detail = "ok", ""
     try:
         if scene.kind == "bin":
@@ -163,10 +183,9 @@ def run_grasp(
 def _reach(runner: Runner, ep: EpisodeSpec) -> None:
     """Lower the palm-down hand until it touches something, then press on."""
     ph = runner.physics
-    mount_z = ph.layout.mount[2]
     # Never drive the palm below the finger radius over the floor (a missed grasp
     # reaches the floor with the open fingertips long before that).
-    limit = -(mount_z - ph.hand.finger_radius)
+    limit = ph.hand.finger_radius
     ph.set_wrist_velocity(vz=-ep.reach_speed)
     runner.run_until(lambda: ph.hand_in_contact() or ph.wrist_target()[2] <= limit, 10.0)
     ph.set_wrist_velocity()
@@ -184,16 +203,19 @@ def _settle(runner: Runner, ep: EpisodeSpec, start: float) -> bool:
     """
     ph = runner.physics
     det = SettleDetector(ep.settle, start)
+    h = ph.n_hand_angles
     prev = [ph.settle_sample(), ph.time]
 
     def done() -> bool:
-        (a0, p0), t0 = prev
-        a1, p1 = ph.settle_sample()
+        x0, t0 = prev
+        x1 = ph.settle_sample()
         dt = max(ph.time - t0, 1e-12)
-        prev[:] = [(a1, p1), ph.time]
-        joint = float(np.max(np.abs(a1 - a0), initial=0.0)) / dt
-        moved = np.linalg.norm(p1 - p0, axis=1)
-        linear = float(np.max(moved[np.isfinite(moved)], initial=0.0)) / dt
+        prev[0], prev[1] = x1, ph.time
+        step = x1 - x0
+        joint = float(np.abs(step[:h]).max(initial=0.0)) / dt
+        # NaN marks an object not touching the hand at either sample: not counted.
+        s3 = np.fmax(step[h:] * step[h:], 0.0).reshape(-1, 3)  # fmax(NaN, 0) = 0
+        linear = math.sqrt(float(s3.sum(axis=1).max())) / dt
         return det.update(ph.time, joint, linear)
 
     return runner.run_until(done, start - ph.time + ep.settle.timeout)

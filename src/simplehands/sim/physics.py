@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from simplehands.errors import SimpleHandsError
 from simplehands.hands.mjcf import PALM_BODY, WRIST_JOINTS, close_actuators, close_target
 from simplehands.hands.simple_hand import SimpleHandSpec
-from simplehands.sim.scene import SceneLayout, SceneSpec, scene_mjcf
+from simplehands.sim.scene import SceneLayout, SceneSpec, initial_state, scene_mjcf
 
 #: MuJoCo warnings that mean the step went wrong (the others are informational).
 _BAD_WARNINGS = (
@@ -66,10 +66,12 @@ class Physics:
     scene : SceneSpec
     """
 
-    def __init__(self, hand: SimpleHandSpec, scene: SceneSpec) -> None:
+    def __init__(
+        self, hand: SimpleHandSpec, scene: SceneSpec, layout: SceneLayout | None = None
+    ) -> None:
         self.hand = hand
         self.scene = scene
-        self.layout: SceneLayout = scene_mjcf(hand, scene)
+        self.layout: SceneLayout = layout or scene_mjcf(hand, scene)
         self._m = compile_model(self.layout.xml)
         self._d = mujoco.MjData(self._m)
         m = self._m
@@ -100,8 +102,9 @@ class Physics:
         self._obj_body = np.array([m.body(n).id for n in self.layout.object_names])
         self._obj_q = np.array([m.jnt_qposadr[m.joint(n).id] for n in self.layout.object_names])
         self._obj_v = np.array([m.jnt_dofadr[m.joint(n).id] for n in self.layout.object_names])
-        # geom id -> object index (-1 for anything else)
-        self._geom_obj = np.full(m.ngeom, -1)
+        # geom id -> object index (n for anything else), and what each geom is:
+        # 0 other, 1 hand, 2 floor or bin.
+        self._geom_obj = np.full(m.ngeom, len(self._obj_body))
         for k, b in enumerate(self._obj_body):
             self._geom_obj[m.geom_bodyid == b] = k
         self._is_hand_geom = np.zeros(m.ngeom, bool)
@@ -109,15 +112,23 @@ class Physics:
         self._is_floor_geom = np.zeros(m.ngeom, bool)
         for n in self.layout.floor_geoms:
             self._is_floor_geom[name2id(mujoco.mjtObj.mjOBJ_GEOM, n)] = True
+        self._geom_kind = np.where(self._is_hand_geom, 1, np.where(self._is_floor_geom, 2, 0))
+        self._bad_warnings = np.array([int(w) for w in _BAD_WARNINGS])
         bin_id = name2id(mujoco.mjtObj.mjOBJ_BODY, "bin")
         self._bin_mocap = int(m.body_mocapid[bin_id]) if bin_id >= 0 else -1
         self.reset()
 
     # ------------------------------------------------------------------ state
     def reset(self) -> None:
-        """Back to the model's initial state: hand open, wrist at its mount."""
+        """Back to the scene's start: hand open at its start height, objects placed."""
         m, d = self._m, self._d
         mujoco.mj_resetData(m, d)
+        palm_z, poses = initial_state(self.hand, self.scene)
+        d.qpos[self._wrist_q[2]] = palm_z
+        d.act[self._wrist_act[2]] = palm_z
+        for k, pose in enumerate(poses):
+            a = self._obj_q[k]
+            d.qpos[a : a + 7] = pose
         d.qpos[self._finger_q] = self.hand.open_angle
         d.act[self._close_act] = self.hand.open_angle
         if self.hand.coupling != "three-spring":
@@ -159,15 +170,15 @@ class Physics:
         self._d.ctrl[self._wrist_act[3]] = 0.0
 
     def wrist_target(self) -> NDArray[np.float64]:
-        """(4,) the wrist servos' targets: x, y, z offsets from the mount (m), yaw (rad)."""
+        """(4,) the wrist servos' targets: x, y, z of the palm centre (m), yaw (rad)."""
         return np.array(self._d.act[self._wrist_act])
 
     def set_wrist_target(self, target: Any) -> None:
-        """Move the wrist servos' targets (x, y, z offsets from the mount, yaw)."""
+        """Move the wrist servos' targets (x, y, z of the palm centre, yaw)."""
         self._d.act[self._wrist_act] = target
 
     def wrist_position(self) -> NDArray[np.float64]:
-        """(4,) the wrist joints: x, y, z offsets from the mount (m), yaw (rad)."""
+        """(4,) the wrist joints: x, y, z of the palm centre (m), yaw (rad)."""
         return np.array(self._d.qpos[self._wrist_q])
 
     def teleport_wrist(self, target: Any) -> None:
@@ -238,56 +249,53 @@ class Physics:
         """
         d = self._d
         n = self.n_objects
-        hand = np.zeros(n, bool)
-        floor = np.zeros(n, bool)
         if d.ncon == 0 or n == 0:
-            return hand, floor
-        geom = np.asarray(d.contact.geom[: d.ncon])
-        g1, g2 = geom[:, 0], geom[:, 1]
-        o1, o2 = self._geom_obj[g1], self._geom_obj[g2]
-        for obj, other in ((o1, g2), (o2, g1)):
-            sel = obj >= 0
-            hand[obj[sel & self._is_hand_geom[other]]] = True
-            floor[obj[sel & self._is_floor_geom[other]]] = True
-        return hand, floor
+            return np.zeros(n, bool), np.zeros(n, bool)
+        # Few numpy calls on small arrays: this runs once per control chunk.
+        geom = d.contact.geom[: d.ncon]
+        obj = self._geom_obj[geom]  # (k, 2) object index or n
+        other = self._geom_kind[geom[:, ::-1]]  # (k, 2) what the other geom is
+        flags = np.zeros((n + 1, 3), bool)
+        flags[obj, other] = True
+        return flags[:n, 1], flags[:n, 2]
 
     def hand_in_contact(self) -> bool:
         """Any hand geom touches anything (objects, table, bin)."""
         d = self._d
-        if d.ncon == 0:
-            return False
-        geom = np.asarray(d.contact.geom[: d.ncon])
-        return bool(np.any(self._is_hand_geom[geom]))
+        return bool(d.ncon) and bool(self._is_hand_geom[d.contact.geom[: d.ncon]].any())
 
-    def settle_sample(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Positions the settle detector differentiates over a chunk.
+    def settle_sample(self) -> NDArray[np.float64]:
+        """Coordinates the settle detector differentiates over a chunk.
 
         Returns
         -------
-        angles : (h,) float, rad
-            Every hinge of the hand (fingers, shaft, wrist yaw).
-        points : (1 + n, 3) float, m
-            The palm origin, then every object that touches the hand (NaN rows for
-            objects that do not, so they never count as moving).
+        (h + 3 + 3 n,) float
+            Every hinge of the hand (fingers, shaft, wrist yaw; rad), the palm origin
+            (m), then every object's position (m) with NaN for objects that do not
+            touch the hand, so that they never count as moving.
         """
         d = self._d
-        angles = np.array(d.qpos[self._hand_rot_qpos])
         touching, _ = self.contacts()
-        pts = np.full((1 + self.n_objects, 3), np.nan)
-        pts[0] = d.xpos[self._palm]
-        pts[1:][touching] = d.xpos[self._obj_body[touching]]
-        return angles, pts
+        pts = d.xpos[self._obj_body]
+        pts[~touching] = np.nan
+        return np.concatenate([d.qpos[self._hand_rot_qpos], d.xpos[self._palm], pts.ravel()])
+
+    @property
+    def n_hand_angles(self) -> int:
+        """How many leading entries of :meth:`settle_sample` are angles."""
+        return len(self._hand_rot_qpos)
 
     def divergence(self, penetration_tol: float) -> str:
         """Why the simulation has diverged ('' if it has not)."""
         d = self._d
-        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
+        # Cheap tests first: this runs once per control chunk.
+        if d.warning.number[self._bad_warnings].any():
+            bad = [w for w in _BAD_WARNINGS if d.warning.number[int(w)] > 0]
+            return f"MuJoCo warning {bad[0].name}"
+        if not math.isfinite(d.qvel.sum() + d.qpos.sum()):
             return "non-finite state"
-        for w in _BAD_WARNINGS:
-            if d.warning[int(w)].number > 0:
-                return f"MuJoCo warning {w.name}"
         if d.ncon:
-            depth = -float(np.min(d.contact.dist[: d.ncon]))
+            depth = -float(d.contact.dist[: d.ncon].min())
             if depth > penetration_tol:
                 return f"interpenetration {depth:.4f} m > {penetration_tol:g} m"
         return ""
@@ -299,6 +307,17 @@ class Physics:
     def to_xml(self) -> str:
         """The exact MJCF this physics was compiled from."""
         return self.layout.xml
+
+    def get_state(self) -> NDArray[np.float64]:
+        """The full integration state (time, qpos, qvel, act, ctrl, mocap ...)."""
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        state = np.empty(mujoco.mj_stateSize(self._m, spec))
+        mujoco.mj_getState(self._m, self._d, state, spec)
+        return state
+
+    def set_state(self, state: NDArray[np.float64]) -> None:
+        """Restore a state from :meth:`get_state`."""
+        mujoco.mj_setState(self._m, self._d, state, mujoco.mjtState.mjSTATE_INTEGRATION)
 
     def _handles(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
         """The raw model and data, for :mod:`simplehands.sim.render` only."""

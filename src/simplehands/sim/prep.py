@@ -22,7 +22,7 @@ from simplehands.sim.runner import Runner
 
 #: Gap kept between bounding spheres of dropped objects (m).
 DROP_GAP = 0.005
-#: Where the hand waits while objects fall: this far above its mount (m).
+#: Where the palm waits while objects fall (m above the bin floor).
 PARK_HEIGHT = 1.0
 
 
@@ -77,8 +77,7 @@ def _hover_over_pile(runner: Runner) -> None:
         default=0.0,
     )
     top = max(top, ph.scene.bin_wall_height)
-    z = top + _tip_drop(runner) + 0.01 - ph.layout.mount[2]
-    ph.teleport_wrist((0.0, 0.0, max(z, 0.0), 0.0))
+    ph.teleport_wrist((0.0, 0.0, top + _tip_drop(runner) + 0.01, 0.0))
 
 
 def shake_bin(
@@ -115,7 +114,7 @@ def sweep_bin(runner: Runner, *, speed: float = 0.2, clearance: float = 0.005) -
     ph = runner.physics
     w = ph.scene.bin_half_width
     reach = w - ph.hand.palm_radius - ph.hand.finger_radius
-    sweep_z = _tip_drop(runner) + clearance - ph.layout.mount[2]
+    sweep_z = _tip_drop(runner) + clearance
     for dx, dy in ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)):
         _hover_over_pile(runner)
         z_high = ph.wrist_position()[2]

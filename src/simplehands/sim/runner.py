@@ -32,12 +32,16 @@ class Runner:
         Interpenetration deeper than this counts as divergence.
     recorder : callable, optional
         Called as ``recorder(physics)`` after every chunk.
+    trace : list, optional
+        If given, the full state before every chunk is appended to it, so that a
+        benchmark can replay the exact trajectory with bare ``mj_step`` calls.
     """
 
     physics: Physics
     chunk_steps: int = 10
     penetration_tol: float = 0.01
     recorder: Callable[[Physics], None] | None = None
+    trace: list[object] | None = None
     steps: int = field(default=0, init=False)
 
     @property
@@ -46,6 +50,8 @@ class Runner:
 
     def chunk(self) -> None:
         """Step one chunk; raise :class:`Diverged` if the state went bad."""
+        if self.trace is not None:
+            self.trace.append(self.physics.get_state())
         self.physics.step(self.chunk_steps)
         self.steps += self.chunk_steps
         why = self.physics.divergence(self.penetration_tol)

@@ -148,7 +148,6 @@ class SceneLayout:
 
     xml: str
     palm_down: bool
-    mount: tuple[float, float, float]
     object_names: tuple[str, ...]
     floor_geoms: tuple[str, ...]
 
@@ -163,14 +162,55 @@ def _start_height(hand: SimpleHandSpec, top: float) -> float:
     return float(top + tip_drop + START_CLEARANCE)
 
 
+def initial_state(
+    hand: SimpleHandSpec, scene: SceneSpec
+) -> tuple[float, tuple[tuple[float, ...], ...]]:
+    """Where an episode starts: the palm's height and every object's world pose.
+
+    These are set on the state at reset, not compiled into the model, so that
+    episodes that differ only in where things start share one compiled model.
+
+    Returns
+    -------
+    palm_z : float, m
+        World height of the palm centre (the wrist z joint).
+    poses : tuple of (7,) float
+        ``[x, y, z, qw, qx, qy, qz]`` of every object in the world.
+    """
+    objs = scene.object_list()
+    if scene.kind == "bin":
+        # Parked in a row beside the bin; the episode drops them (sim.prep).
+        poses = tuple((3.0 + 0.3 * k, 0.0, 0.5, 1.0, 0.0, 0.0, 0.0) for k in range(len(objs)))
+        return _start_height(hand, scene.bin_wall_height), scene.placements or poses
+    if scene.placements is not None:
+        tops = [
+            p[2] + float(o.bounding_radius) for o, p in zip(objs, scene.placements, strict=True)
+        ]
+        palm_z = PALM_SCENE_HEIGHT if scene.kind == "palm" else _start_height(hand, max(tops))
+        return palm_z, scene.placements
+    obj = objs[0]
+    q = np.asarray(scene.object_quat)
+    low = lowest_point(obj, q)
+    x, y = scene.offset_xy
+    if scene.kind == "palm":
+        pose = (x, y, PALM_SCENE_HEIGHT - low, *q)
+        return PALM_SCENE_HEIGHT, (tuple(float(v) for v in pose),)
+    pose = (x, y, -low, *q)
+    return _start_height(hand, _top(obj, q) - low), (tuple(float(v) for v in pose),)
+
+
 def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
     """The exact MJCF an episode runs for ``hand`` in ``scene``.
+
+    The model holds no start poses (:func:`initial_state` sets them at reset): the
+    wrist is mounted at the world origin, so its z joint is the palm's height, and
+    the objects are parked beside the scene.
 
     Returns
     -------
     SceneLayout
-        The XML and the facts the episode needs (palm orientation, wrist mount, object
-        and floor names).
+        The XML and the facts the episode needs (palm orientation, object and floor
+        names).
     """
     objs = scene.object_list()
     bodies: list[str] = []
@@ -178,28 +218,9 @@ def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
     floor = ["floor"]
     walls = ""
     ground_z = 0.0
-    if scene.kind == "palm":
-        obj = objs[0]
-        q = np.asarray(scene.object_quat)
-        z = -lowest_point(obj, q)
-        mount = (0.0, 0.0, PALM_SCENE_HEIGHT)
-        pos = (scene.offset_xy[0], scene.offset_xy[1], PALM_SCENE_HEIGHT + z)
-        om = object_mjcf(obj, "obj_0", pos=pos, quat=q, friction=scene.friction)
-        bodies.append(om.body)
-        assets.append(om.assets)
-        palm_down = False
-    elif scene.kind == "table":
-        obj = objs[0]
-        q = np.asarray(scene.object_quat)
-        low = lowest_point(obj, q)
-        pos = (scene.offset_xy[0], scene.offset_xy[1], -low)
-        top = _top(obj, q) - low
-        mount = (0.0, 0.0, _start_height(hand, top))
-        om = object_mjcf(obj, "obj_0", pos=pos, quat=q, friction=scene.friction)
-        bodies.append(om.body)
-        assets.append(om.assets)
-        palm_down = True
-    else:
+    palm_down = scene.kind != "palm"
+    mount = (0.0, 0.0, 0.0)
+    if scene.kind == "bin":
         w, h = scene.bin_half_width, scene.bin_wall_height
         t = 0.01
         # The bin is a mocap body so that it can be shaken (sim.prep); its floor's top
@@ -229,22 +250,10 @@ def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
             + "\n    </body>"
         )
         ground_z = -0.3
-        # Objects start parked in a column beside the bin; the episode drops them at
-        # random poses (seeded) before the grasp.
-        for k, obj in enumerate(objs):
-            pos = (3.0 + 0.3 * k, 0.0, 0.5)
-            om = object_mjcf(obj, f"obj_{k}", pos=pos, friction=scene.friction)
-            bodies.append(om.body)
-            assets.append(om.assets)
-        mount = (0.0, 0.0, _start_height(hand, h))
-        palm_down = True
-
-    if scene.placements is not None and scene.kind != "bin":
-        bodies, assets = [], []
-        for k, (obj, pose) in enumerate(zip(objs, scene.placements, strict=True)):
-            om = object_mjcf(obj, f"obj_{k}", pos=pose[:3], quat=pose[3:], friction=scene.friction)
-            bodies.append(om.body)
-            assets.append(om.assets)
+    for k, obj in enumerate(objs):
+        om = object_mjcf(obj, f"obj_{k}", pos=(3.0 + 0.3 * k, 0.0, 0.5), friction=scene.friction)
+        bodies.append(om.body)
+        assets.append(om.assets)
     hm = hand_mjcf(hand, mount=mount, palm_quat=PALM_DOWN if palm_down else PALM_UP)
     env_contact = (
         'condim="1" friction="0 0 0"'
@@ -291,7 +300,7 @@ def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
   </sensor>
 </mujoco>
 """
-    return SceneLayout(xml, palm_down, mount, scene.object_names, tuple(floor))
+    return SceneLayout(xml, palm_down, scene.object_names, tuple(floor))
 
 
 def _top(obj: Any, quat: Any) -> float:

@@ -32,7 +32,7 @@ class SettleCriteria:
 
     joint_speed: float = 0.02  # (tuned) ~1 degree/s: the encoders no longer change
     linear_speed: float = 0.002  # (tuned) 2 mm/s
-    dwell: float = 0.1  # (tuned) five 20 ms chunks
+    dwell: float = 0.12  # (tuned) three 40 ms control chunks
     timeout: float = 2.0  # (tuned) a grasp settles in well under a second
 
     def __post_init__(self) -> None:
