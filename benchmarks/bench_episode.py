@@ -57,6 +57,8 @@ def measure(name: str, hand: SimpleHandSpec, scene: SceneSpec, repeats: int) -> 
         steps.append(out.steps)
         replays.append(replay_time(hand, scene, trace, ep.chunk_steps))
     ratio = statistics.median(p / r for p, r in zip(plain, replays, strict=True))
+    # The least-disturbed runs: on a shared machine the minima are the steadiest.
+    best_ratio = min(plain) / min(replays)
     fixed = EpisodeSpec(settle=SettleCriteria(joint_speed=1e-12, linear_speed=1e-12, timeout=1.0))
     fixed_walls, fixed_steps = [], []
     for seed in range(repeats):
@@ -67,7 +69,10 @@ def measure(name: str, hand: SimpleHandSpec, scene: SceneSpec, repeats: int) -> 
     med = statistics.median
     rate = med(steps) / med(replays) / 1e3
     print(f"{name}: {med(steps):.0f} steps an episode, {rate:.0f} k steps/s bare")
-    print(f"  episode loop / bare mj_step on the same trajectory: {ratio:.3f}x")
+    print(
+        f"  episode loop / bare mj_step on the same trajectory: {best_ratio:.3f}x (best runs),"
+        f" {ratio:.3f}x (median of per-episode ratios)"
+    )
     print(f"  episodes per second (one core): {1.0 / med(plain):.1f}")
     print(
         f"  fixed-length episode ({med(fixed_steps):.0f} steps): {1.0 / med(fixed_walls):.1f}/s;"

@@ -118,3 +118,19 @@ def test_bin_with_preparatory_actions_runs() -> None:
     assert out.status in ("ok", "timeout")
     assert out.steps > plain.steps  # shaking and sweeping took simulated time
     assert out.object_poses.shape == (4, 7)
+
+
+def test_start_poses_do_not_recompile() -> None:
+    """The grasp-table builder varies the initial pose thousands of times: the model
+    must be compiled once per (hand, objects), not once per pose."""
+    import dataclasses
+
+    hand = SimpleHandSpec()
+    base = SceneSpec(kind="table", objects=((make_object("sphere", radius=0.025), 1),))
+    compile_model.cache_clear()
+    outs = [
+        run_grasp(hand, dataclasses.replace(base, offset_xy=(dx, 0.0)), rng=rng())
+        for dx in (0.0, 0.01)
+    ]
+    assert compile_model.cache_info().misses == 1
+    assert all(o.status == "ok" for o in outs)
