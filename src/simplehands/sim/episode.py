@@ -14,6 +14,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import mujoco
 import numpy as np
 
 from simplehands.errors import check_int_range, check_nonnegative, check_positive
@@ -156,6 +157,8 @@ def run_grasp(
             status, detail = "timeout", "the withdraw did not settle"
     except Diverged as exc:
         status, detail = "diverged", str(exc)
+    except mujoco.FatalError as exc:  # the engine gave up: still a status, in a batch
+        status, detail = "diverged", f"MuJoCo error: {exc}"
     if status == "diverged":
         n = physics.n_objects
         encoders = np.full(hand.n_fingers, np.nan)
@@ -204,14 +207,14 @@ def _settle(runner: Runner, ep: EpisodeSpec, start: float) -> bool:
     ph = runner.physics
     det = SettleDetector(ep.settle, start)
     h = ph.n_hand_angles
-    prev = [ph.settle_sample(), ph.time]
+    x0, t0 = ph.settle_sample(), ph.time
 
     def done() -> bool:
-        x0, t0 = prev
+        nonlocal x0, t0
         x1 = ph.settle_sample()
         dt = max(ph.time - t0, 1e-12)
-        prev[0], prev[1] = x1, ph.time
         step = x1 - x0
+        x0, t0 = x1, ph.time
         joint = float(np.abs(step[:h]).max(initial=0.0)) / dt
         # NaN marks an object not touching the hand at either sample: not counted.
         s3 = np.fmax(step[h:] * step[h:], 0.0).reshape(-1, 3)  # fmax(NaN, 0) = 0

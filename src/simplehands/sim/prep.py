@@ -124,6 +124,6 @@ def sweep_bin(runner: Runner, *, speed: float = 0.2, clearance: float = 0.005) -
         ph.set_wrist_velocity(vx=-dx * speed, vy=-dy * speed)
         runner.run_until(lambda: float(np.hypot(*ph.wrist_target()[:2])) <= 0.005, 5.0)
         ph.set_wrist_velocity(vz=speed)
-        runner.run_until(lambda z=z_high: ph.wrist_target()[2] >= z, 5.0)
+        runner.run_until(lambda: bool(ph.wrist_target()[2] >= z_high), 5.0)  # noqa: B023
         ph.set_wrist_velocity()
     _hover_over_pile(runner)
