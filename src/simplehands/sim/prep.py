@@ -22,7 +22,7 @@ from simplehands.sim.runner import Runner
 
 #: Gap kept between bounding spheres of dropped objects (m).
 DROP_GAP = 0.005
-#: Where the hand waits while objects fall: this far above its mount (m).
+#: Where the palm waits while objects fall (m above the bin floor).
 PARK_HEIGHT = 1.0
 
 
@@ -45,6 +45,10 @@ def drop_objects(runner: Runner, *, rng: np.random.Generator, settle_time: float
     objs = scene.object_list()
     ph.teleport_wrist((0.0, 0.0, PARK_HEIGHT, 0.0))
     placed: list[tuple[np.ndarray, float]] = []
+    if scene.placements is not None:
+        for k, pose in enumerate(scene.placements):
+            ph.set_object_pose(k, pose[:3], pose[3:])
+        objs = ()
     for k, obj in enumerate(objs):
         br = float(obj.bounding_radius)
         half = max(w - br, 0.0)
@@ -73,8 +77,7 @@ def _hover_over_pile(runner: Runner) -> None:
         default=0.0,
     )
     top = max(top, ph.scene.bin_wall_height)
-    z = top + _tip_drop(runner) + 0.01 - ph.layout.mount[2]
-    ph.teleport_wrist((0.0, 0.0, max(z, 0.0), 0.0))
+    ph.teleport_wrist((0.0, 0.0, top + _tip_drop(runner) + 0.01, 0.0))
 
 
 def shake_bin(
@@ -111,7 +114,7 @@ def sweep_bin(runner: Runner, *, speed: float = 0.2, clearance: float = 0.005) -
     ph = runner.physics
     w = ph.scene.bin_half_width
     reach = w - ph.hand.palm_radius - ph.hand.finger_radius
-    sweep_z = _tip_drop(runner) + clearance - ph.layout.mount[2]
+    sweep_z = _tip_drop(runner) + clearance
     for dx, dy in ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)):
         _hover_over_pile(runner)
         z_high = ph.wrist_position()[2]
@@ -121,6 +124,6 @@ def sweep_bin(runner: Runner, *, speed: float = 0.2, clearance: float = 0.005) -
         ph.set_wrist_velocity(vx=-dx * speed, vy=-dy * speed)
         runner.run_until(lambda: float(np.hypot(*ph.wrist_target()[:2])) <= 0.005, 5.0)
         ph.set_wrist_velocity(vz=speed)
-        runner.run_until(lambda z=z_high: ph.wrist_target()[2] >= z, 5.0)
+        runner.run_until(lambda: bool(ph.wrist_target()[2] >= z_high), 5.0)  # noqa: B023
         ph.set_wrist_velocity()
     _hover_over_pile(runner)
