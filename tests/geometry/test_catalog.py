@@ -2,10 +2,21 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from simplehands.errors import ParameterError
-from simplehands.geometry import Cylinder, Prism, Sphere, make_object, parse_object_counts
+from simplehands.geometry import (
+    Cylinder,
+    Prism,
+    Sphere,
+    make_object,
+    object_from_dict,
+    parse_object_counts,
+)
 
 
 def test_overrides_apply() -> None:
@@ -76,3 +87,29 @@ def test_counts_overrides_apply_where_accepted() -> None:
 def test_bad_counts(text: str) -> None:
     with pytest.raises(ParameterError):
         parse_object_counts(text)
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    st.lists(
+        st.tuples(
+            st.sampled_from(
+                ["sphere", "cylinder", "box", "capsule", "prism345", "prism:0,0;0.02,0;0.01,0.02"]
+            ),
+            st.one_of(st.none(), st.integers(1, 500)),
+        ),
+        min_size=1,
+        max_size=6,
+    )
+)
+def test_counts_grammar_round_trip(items: list[tuple[str, int | None]]) -> None:
+    text = ",".join(name if n is None else f"{name}:{n}" for name, n in items)
+    got = parse_object_counts(text)
+    assert [n for _, n in got] == [1 if n is None else n for _, n in items]
+    assert [o.name for o, _ in got] == [name.partition(":")[0] for name, _ in items]
+
+
+def test_to_dict_is_json() -> None:
+    for name in ["sphere", "cylinder", "box", "capsule", "prism345"]:
+        obj = make_object(name)
+        assert object_from_dict(json.loads(json.dumps(obj.to_dict()))) == obj

@@ -10,7 +10,7 @@ import trimesh
 from scipy.spatial import ConvexHull
 
 from simplehands.errors import ParameterError
-from simplehands.geometry import Box, make_object, object_from_dict, parse_object_counts
+from simplehands.geometry import Box, ObjectSpec, make_object, object_from_dict, parse_object_counts
 from simplehands.geometry.mesh import MeshObject, mesh_volume_of_parts
 
 #: Flat-faced solids are integrated exactly by trimesh; only rounding differs.
@@ -56,6 +56,7 @@ def test_box_mesh_matches_box_primitive(box_stl: Path) -> None:
     np.testing.assert_allclose(obj.vertices.mean(axis=0), 0.0, atol=1e-9)  # centred at the com
     assert obj.bounding_radius == pytest.approx(prim.bounding_radius, rel=STL_RTOL)
     assert obj.symmetry.is_trivial
+    assert isinstance(obj, ObjectSpec)
     assert obj.name == f"mesh:{box_stl}"
 
 

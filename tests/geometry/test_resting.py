@@ -151,3 +151,27 @@ def test_mesh_rests_match_the_box(l_mesh: tuple[np.ndarray, np.ndarray]) -> None
     for p in resting_poses(ell):
         world = quat_rotate(np.asarray(p.quat), ell.vertices)
         assert world[:, 2].min() + p.height == pytest.approx(0.0, abs=TIGHT)
+
+
+@pytest.mark.parametrize("name", ["sphere", "cylinder", "box", "prism345"])
+def test_sample_resting_poses(name: str) -> None:
+    from simplehands.geometry.resting import sample_resting_poses
+
+    obj = make_object(name)
+    rests = resting_poses(obj)
+    n = 4000
+    x, face = sample_resting_poses(obj, n, rng=np.random.default_rng(0))
+    assert x.shape == (n, 7) and face.shape == (n,)
+    pts = _surface_points(obj)
+    # A randomly turned icosphere sits up to r (1 - cos(edge/2)) ~ 3e-5 r above its lowest
+    # vertex; the polyhedra are exact.
+    tol = 1e-12 if name in POLYHEDRA else 1e-4 * obj.bounding_radius
+    for i in range(0, n, 400):
+        world = quat_rotate(x[i, 3:], pts) + x[i, :3]
+        assert world[:, 2].min() == pytest.approx(0.0, abs=tol)
+    # Face frequencies follow the probabilities (binomial standard error <= 0.008).
+    freq = np.bincount(face, minlength=len(rests)) / n
+    np.testing.assert_allclose(freq, [r.probability for r in rests], atol=0.03)
+    # Same seed, same draw.
+    again, _ = sample_resting_poses(obj, n, rng=np.random.default_rng(0))
+    np.testing.assert_array_equal(x, again)

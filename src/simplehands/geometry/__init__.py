@@ -25,7 +25,12 @@ from simplehands.geometry.poses import (
     pose_invert,
     rotation_distance,
 )
-from simplehands.geometry.resting import RestingPose, merge_equivalent, resting_poses
+from simplehands.geometry.resting import (
+    RestingPose,
+    merge_equivalent,
+    resting_poses,
+    sample_resting_poses,
+)
 from simplehands.geometry.shapes import Shape
 from simplehands.geometry.symmetry import SymmetryGroup, box_symmetry, prism_symmetry
 
@@ -56,4 +61,5 @@ __all__ = [
     "prism_symmetry",
     "resting_poses",
     "rotation_distance",
+    "sample_resting_poses",
 ]

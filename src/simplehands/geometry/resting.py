@@ -265,3 +265,50 @@ def _same_so2(d1: FloatArray, d2: FloatArray, symmetry: SymmetryGroup, atol: flo
     e = np.asarray(symmetry.axis)
     a, b = float(d1 @ e), float(d2 @ e)
     return abs(a - b) < atol or (symmetry.has_flip and abs(a + b) < atol)
+
+
+def sample_resting_poses(
+    obj: ObjectSpec,
+    n: int,
+    *,
+    rng: np.random.Generator,
+    poses: tuple[RestingPose, ...] | None = None,
+) -> tuple[FloatArray, NDArray[np.intp]]:
+    """Random rests on the plane z = 0: a face drawn by its probability, a uniform yaw.
+
+    Parameters
+    ----------
+    obj : ObjectSpec
+    n : int
+        How many.
+    rng : numpy.random.Generator
+    poses : tuple of RestingPose, optional
+        Precomputed ``resting_poses(obj)`` (meshes are slow to analyse).
+
+    Returns
+    -------
+    X_WO : (n, 7) float
+        Object poses at (0, 0, height), yaw about world z uniform in [0, 2 pi). For a
+        sphere, whose every orientation rests, the orientation is uniform on SO(3).
+    face : (n,) int
+        Index into ``poses`` of each draw.
+    """
+    from simplehands.errors import check_int_range
+    from simplehands.geometry.rotations import quat_multiply, random_quat
+
+    check_int_range("n", n, 0)
+    rests = resting_poses(obj) if poses is None else poses
+    p = np.array([r.probability for r in rests], dtype=np.float64)
+    if not np.all(np.isfinite(p)) or p.sum() <= 0:
+        p = np.ones(len(rests))  # unknown probabilities: every face alike
+    face = rng.choice(len(rests), size=n, p=p / p.sum())
+    base = np.array([r.quat for r in rests])[face]
+    height = np.array([r.height for r in rests])[face]
+    if isinstance(obj, Sphere):
+        quat = random_quat(n, rng=rng)
+    else:
+        yaw = rng.uniform(0.0, 2.0 * math.pi, n)
+        spin = quat_from_axis_angle(np.broadcast_to([0.0, 0.0, 1.0], (n, 3)), yaw)
+        quat = quat_multiply(spin, base)  # yaw applied in the world frame, after the rest
+    pos = np.column_stack([np.zeros(n), np.zeros(n), height])
+    return np.concatenate([pos, quat], axis=1), np.asarray(face, dtype=np.intp)
