@@ -15,6 +15,7 @@ Elements are stored as unit quaternions (w, x, y, z) with a canonical sign.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass, field
@@ -110,17 +111,23 @@ class SymmetryGroup:
     @classmethod
     def trivial(cls) -> SymmetryGroup:
         """The identity only (C1): an asymmetric object."""
-        return cls(label="C1")
+        return _trivial()
 
     @classmethod
     def so3(cls) -> SymmetryGroup:
         """All rotations (a sphere)."""
-        return cls(continuous="so3", label="SO(3)")
+        return _so3()
 
     @classmethod
     def so2(cls, axis: ArrayLike = (0.0, 0.0, 1.0), *, flip: bool) -> SymmetryGroup:
         """Rotations about ``axis``; with ``flip``, also the half-turns turning it over."""
         a = np.asarray(axis, dtype=np.float64)
+        if a.shape != (3,):
+            raise ParameterError("axis", axis, "a non-zero 3-vector")
+        return _so2(float(a[0]), float(a[1]), float(a[2]), bool(flip))
+
+    @classmethod
+    def _build_so2(cls, a: FloatArray, flip: bool) -> SymmetryGroup:
         quats = [[1.0, 0.0, 0.0, 0.0]]
         if flip:
             quats.append(quat_from_axis_angle(_perpendicular(a), math.pi).tolist())
@@ -234,6 +241,22 @@ class SymmetryGroup:
         return hash((self.continuous, self.quats.shape[0]))
 
 
+# Groups are immutable (frozen, read-only arrays), so the common ones are built once.
+@functools.cache
+def _trivial() -> SymmetryGroup:
+    return SymmetryGroup(label="C1")
+
+
+@functools.cache
+def _so3() -> SymmetryGroup:
+    return SymmetryGroup(continuous="so3", label="SO(3)")
+
+
+@functools.lru_cache(maxsize=64)
+def _so2(x: float, y: float, z: float, flip: bool) -> SymmetryGroup:
+    return SymmetryGroup._build_so2(np.array([x, y, z]), flip)
+
+
 def _perpendicular(a: FloatArray) -> FloatArray:
     """A unit vector perpendicular to ``a``, chosen deterministically."""
     a = a / np.linalg.norm(a)
@@ -275,9 +298,18 @@ def box_symmetry(size: ArrayLike) -> SymmetryGroup:
 
     A rotation maps the box onto itself iff it permutes the coordinate axes (with signs)
     and each axis goes to one of equal length: D2 (4) for distinct edges, D4 (8) for a
-    square section, O (24) for a cube.
+    square section, O (24) for a cube. Cached: groups are immutable, and objects ask
+    for theirs on every pose comparison.
     """
     s = np.asarray(size, dtype=np.float64)
+    if s.shape != (3,):
+        raise ParameterError("size", size, "three edge lengths")
+    return _box_symmetry(float(s[0]), float(s[1]), float(s[2]))
+
+
+@functools.lru_cache(maxsize=256)
+def _box_symmetry(lx: float, ly: float, lz: float) -> SymmetryGroup:
+    s = np.array([lx, ly, lz])
     mats = _signed_permutations()
     # m maps axis j to axis i where m[i, j] != 0: edge j must equal edge i.
     keep = [m for m in mats if np.allclose(np.abs(m) @ s, s, rtol=VERTEX_RTOL, atol=0.0)]
@@ -286,6 +318,20 @@ def box_symmetry(size: ArrayLike) -> SymmetryGroup:
 
 
 def prism_symmetry(polygon_vertices: ArrayLike, height: float | None = None) -> SymmetryGroup:
+    """The proper symmetry group of a right prism (see :func:`_prism_symmetry`); cached."""
+    v = np.ascontiguousarray(polygon_vertices, dtype=np.float64)
+    if v.ndim != 2 or v.shape[1] != 2:
+        raise ParameterError("polygon_vertices", f"shape {v.shape}", "an (n, 2) array")
+    h = None if height is None else float(height)
+    return _prism_symmetry_cached(v.tobytes(), v.shape[0], h)
+
+
+@functools.lru_cache(maxsize=256)
+def _prism_symmetry_cached(data: bytes, n: int, height: float | None) -> SymmetryGroup:
+    return _prism_symmetry(np.frombuffer(data, dtype=np.float64).reshape(n, 2), height)
+
+
+def _prism_symmetry(v: FloatArray, height: float | None) -> SymmetryGroup:
     """The proper symmetry group of a right prism over a polygon centred at the origin.
 
     The prism spans ``z in [-h/2, h/2]``. A symmetry maps caps to caps unless a cap is
@@ -300,13 +346,12 @@ def prism_symmetry(polygon_vertices: ArrayLike, height: float | None = None) -> 
 
     Parameters
     ----------
-    polygon_vertices : (n, 2) float, m
+    v : (n, 2) float, m
         The section, its area centroid at the origin.
     height : float, optional
         The prism's height (m); needed only to recognise a prism that is a box with
         a square face.
     """
-    v = np.asarray(polygon_vertices, dtype=np.float64)
     if height is not None and v.shape[0] == 4:
         edges = np.roll(v, -1, axis=0) - v
         lengths = np.linalg.norm(edges, axis=1)
