@@ -184,3 +184,14 @@ def test_mass_properties_scale_like_length(name: str, s: float) -> None:
     assert scaled.mass == pytest.approx(base.mass * s**3, rel=1e-12)
     np.testing.assert_allclose(scaled.inertia, base.inertia * s**5, rtol=1e-12, atol=0.0)
     assert scaled.bounding_radius == pytest.approx(base.bounding_radius * s, rel=1e-12)
+
+
+@pytest.mark.parametrize("name", ["sphere", "cylinder", "box", "capsule", "prism345"])
+def test_pickle_round_trip(name: str) -> None:
+    # Dask ships specs to its workers by pickling them.
+    import pickle
+
+    obj = make_object(name)
+    back = pickle.loads(pickle.dumps(obj))
+    assert back == obj and back.symmetry == obj.symmetry
+    np.testing.assert_array_equal(back.inertia, obj.inertia)
