@@ -28,9 +28,9 @@ from simplehands.stability.prism import (
     wrap_angle,
 )
 
-#: Descent stops when |grad U| falls below this (k rad^2 per length/rad); Newton's
-#: quadratic convergence makes the last steps reach round-off.
-GRAD_TOL = 1e-10
+#: Descent stops when |grad U| falls below this (k rad^2 per length or rad); the
+#: round-off floor of the gradient of U ~ 0.1 is ~1e-10, Newton gets there in a step.
+GRAD_TOL = 1e-8
 #: Two minima closer than this in (x, y, psi) are the same one.
 SAME_POSE_TOL = 1e-5
 #: A minimum needs every Hessian eigenvalue above this (k rad^2 per unit^2).
