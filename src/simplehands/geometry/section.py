@@ -84,7 +84,9 @@ def enclosing_radius(polygon: ConvexPolygon) -> float:
     a, b, c = v[triples[:, 0]], v[triples[:, 1]], v[triples[:, 2]]
     # Circumcentre of each triple; collinear triples (d = 0) have none.
     d = 2.0 * (
-        a[:, 0] * (b[:, 1] - c[:, 1]) + b[:, 0] * (c[:, 1] - a[:, 1]) + c[:, 0] * (a[:, 1] - b[:, 1])
+        a[:, 0] * (b[:, 1] - c[:, 1])
+        + b[:, 0] * (c[:, 1] - a[:, 1])
+        + c[:, 0] * (a[:, 1] - b[:, 1])
     )
     ok = np.abs(d) > 1e-12 * float(np.max(np.abs(v))) ** 2
     a2, b2, c2 = (np.sum(w * w, axis=1) for w in (a, b, c))
@@ -176,9 +178,7 @@ def ray_entry(
     hit = (s_in <= s_out) & (s_out >= 0.0) & ~outside_parallel
     edge = np.argmax(np.where(entering, cross, -np.inf), axis=-1)
     scale = 1.0 + float(np.max(np.abs(polygon.vertices))) + float(np.max(np.abs(p)))
-    n_tied = np.sum(
-        entering & (np.abs(cross - s_in[..., None]) <= VERTEX_RTOL * scale), axis=-1
-    )
+    n_tied = np.sum(entering & (np.abs(cross - s_in[..., None]) <= VERTEX_RTOL * scale), axis=-1)
     at_vertex = hit & (n_tied > 1)
 
     take = edge[..., None, None]

@@ -86,8 +86,8 @@ class SlidingPrism:
 
 def sliding_prism(
     *,
-    s_a: float = 2.5,
-    half_length: float = 2.5,
+    s_a: float = 3.0,
+    half_length: float = 2.0,
     height: float = 1.0,
     palm_radius: float = DEFAULT_PALM_RADIUS,
 ) -> SlidingPrism:
@@ -160,7 +160,9 @@ class EquilibriumPath:
     energy: NDArray[np.float64]
 
 
-def _correct(grasp: PrismGrasp, q: NDArray[np.float64], tangent: NDArray[np.float64]) -> NDArray[np.float64]:
+def _correct(
+    grasp: PrismGrasp, q: NDArray[np.float64], tangent: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """Newton on grad U = 0 restricted to the plane through q normal to the tangent."""
     for _ in range(30):
         st = evaluate(grasp, q)

@@ -48,6 +48,9 @@ LARGE_OFFSET = 0.5 * math.pi
 #: short side / 3).
 DEFAULT_PALM_RADIUS = 4.0
 
+#: The default hand (a frozen, hashable spec, so sharing it as a default is safe).
+DEFAULT_LAYOUT = FingerLayout.equally_spaced(3, DEFAULT_PALM_RADIUS)
+
 
 @dataclass(frozen=True, slots=True)
 class PrismGrasp:
@@ -72,7 +75,7 @@ class PrismGrasp:
 
     polygon: ConvexPolygon
     height: float = 1.0
-    layout: FingerLayout = FingerLayout.equally_spaced(3, DEFAULT_PALM_RADIUS)
+    layout: FingerLayout = DEFAULT_LAYOUT
     offsets: tuple[float, ...] = (LARGE_OFFSET,) * 3
     stiffness: float = 1.0
     face: str = "up"

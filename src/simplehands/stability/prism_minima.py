@@ -316,3 +316,23 @@ def _with_orbits(
         tuple(i for i, m in enumerate(labelled) if m.orbit == oid) for oid in range(len(orbits))
     )
     return MinimaSearch(minima=tuple(labelled), orbits=final_orbits, starts=counts)
+
+
+def mirror_pairs(minima: tuple[PrismMinimum, ...] | list[PrismMinimum]) -> list[tuple[int, int]]:
+    """Pairs (i, j): face-up minimum i mirrored across the palm's x axis is flipped j.
+
+    The default hand is symmetric about the x axis (pivots at 0, +-2 pi / 3), so the
+    mirror image of a face-up pose, ``(x, -y, -psi)``, is a pose of the flipped prism
+    with the same energy: the flipped minima are the face-up ones mirrored.
+    """
+    from simplehands.stability.prism import mirror_configuration
+
+    pairs = []
+    for i, m in enumerate(minima):
+        if m.face != "up":
+            continue
+        img = mirror_configuration(m.q)
+        for j, other in enumerate(minima):
+            if other.face == "down" and _same(other.q, img):
+                pairs.append((i, j))
+    return pairs
