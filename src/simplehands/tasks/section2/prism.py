@@ -95,6 +95,54 @@ def _nearest(axis: NDArray[np.float64], v: float) -> int:
     return int(np.argmin(np.abs(axis - v)))
 
 
+def level_surface_figure(
+    grasp: PrismGrasp, minima: list[Any]
+) -> tuple[Any, dict[str, float], tuple[Any, Any, Any, float]]:
+    """Fig. 9: one level surface of U(x, y, psi) around the given (face-up) minima.
+
+    The level is 80 % of the way from the lowest minimum up to its well's barrier
+    (grid estimate, :func:`barrier_level`), so each well shows as a closed surface.
+
+    Returns
+    -------
+    fig : matplotlib Figure
+    well : dict
+        ``energy``, ``barrier_estimate``, ``depth_estimate``, ``fig9_level``.
+    grids : (x, psi, energy, level)
+        The grid axes (x is also y), U on it, and the level drawn.
+    """
+    from simplehands.plots.prism import plot_level_surfaces
+
+    r_max = max((float(np.hypot(m.q[0], m.q[1])) for m in minima), default=1.0)
+    box = 1.5 * r_max + 0.4
+    x = np.linspace(-box, box, N_XY)
+    psi = np.linspace(-math.pi, math.pi, N_PSI)
+    energy, all_contact = energy_grid(grasp, x, x, psi)
+    if not minima:
+        fig = plot_level_surfaces((x, x, psi), energy, [], title="no stable pose found")
+        return fig, {}, (x, psi, energy, float("nan"))
+    well = min(minima, key=lambda m: m.energy)
+    u_min = well.energy
+    seed_idx = (_nearest(x, well.q[0]), _nearest(x, well.q[1]), _nearest(psi, well.q[2]))
+    barrier = barrier_level(energy, all_contact, seed_idx, u_min, u_min + 0.1)
+    level = u_min + 0.8 * (barrier - u_min)
+    seeds = [(_nearest(x, m.q[0]), _nearest(x, m.q[1]), _nearest(psi, m.q[2])) for m in minima]
+    fig = plot_level_surfaces(
+        (x, x, psi),
+        only_wells(energy, seeds, level),
+        [level],
+        minima=np.array([m.q for m in minima]),
+        title=f"prism face {well.face}: level surface U = {level:.4f} (minimum U = {u_min:.4f})",
+    )
+    info = {
+        "energy": u_min,
+        "barrier_estimate": barrier,
+        "depth_estimate": barrier - u_min,
+        "fig9_level": level,
+    }
+    return fig, info, (x, psi, energy, level)
+
+
 def reproduce(out_dir: Path, *, seed: int = 0, starts: int = 120) -> dict[str, Any]:
     """Compute Fig. 9 and the non-isolated case; write the three PNG files.
 
@@ -125,24 +173,11 @@ def reproduce(out_dir: Path, *, seed: int = 0, starts: int = 120) -> dict[str, A
     search = find_minima(grasp, rng=rng, starts=starts)
     up = [m for m in search.minima if m.face == "up"]
 
-    x = np.linspace(-BOX, BOX, N_XY)
-    psi = np.linspace(-math.pi, math.pi, N_PSI)
-    energy, all_contact = energy_grid(grasp, x, x, psi)
-    well = up[0]
+    fig, well_info, grids = level_surface_figure(grasp, up)
+    x, psi, energy, level = grids
+    well = min(up, key=lambda m: m.energy)
     u_min = well.energy
     seed_idx = (_nearest(x, well.q[0]), _nearest(x, well.q[1]), _nearest(psi, well.q[2]))
-    barrier = barrier_level(energy, all_contact, seed_idx, u_min, u_min + 0.1)
-    # Fig. 9's single contour: most of the way up to the barrier, wells still closed.
-    level = u_min + 0.8 * (barrier - u_min)
-    seeds = [(_nearest(x, m.q[0]), _nearest(x, m.q[1]), _nearest(psi, m.q[2])) for m in up]
-    shown = only_wells(energy, seeds, level)
-    fig = plot_level_surfaces(
-        (x, x, psi),
-        shown,
-        [level],
-        minima=np.array([m.q for m in up]),
-        title=f"3-4-5 prism face up, h = 1, R = 4: U = {level:.4f} (minima U = {u_min:.4f})",
-    )
     files = [save_figure_atomic(fig, out / "fig9.png", dpi=130)]
     plt.close(fig)
 
@@ -221,12 +256,7 @@ def reproduce(out_dir: Path, *, seed: int = 0, starts: int = 120) -> dict[str, A
         "orbits": [list(o) for o in search.orbits],
         "mirror_pairs": mirror_pairs(search.minima),
         "starts": search.starts,
-        "well": {
-            "energy": u_min,
-            "barrier_estimate": barrier,
-            "depth_estimate": barrier - u_min,
-            "fig9_level": level,
-        },
+        "well": well_info,
         "nonisolated": nonisolated_summary(sp, path),
         "files": [str(f) for f in files],
     }
