@@ -33,12 +33,13 @@ class ConvexPolygon:
 
     def __post_init__(self) -> None:
         v = np.array(self.vertices, dtype=np.float64)
+        # Errors show plain lists: a numpy repr spans lines, the CLI prints one.
         if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3:
             raise ParameterError(
-                "vertices", self.vertices, f"an (n, 2) array of n >= 3 points, got shape {v.shape}"
+                "vertices", v.tolist(), f"an (n, 2) array of n >= 3 points, got shape {v.shape}"
             )
         if not np.all(np.isfinite(v)):
-            raise ParameterError("vertices", self.vertices, "finite coordinates")
+            raise ParameterError("vertices", v.tolist(), "finite coordinates")
         if _signed_area(v) < 0.0:
             v = v[::-1].copy()
         scale2 = float(np.max(np.sum((v - v.mean(axis=0)) ** 2, axis=1)))

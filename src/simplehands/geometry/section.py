@@ -29,8 +29,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from simplehands.geometry.polygon import ConvexPolygon
 
-#: Two edges whose crossing distances differ by less than this (relative to the
-#: polygon size) meet the ray at a shared vertex: the derivative there is one-sided.
+#: An entry point this close to a vertex (relative to the scene size) is at the
+#: vertex: the derivative there is one-sided (or U jumps, if the ray grazes it).
 VERTEX_RTOL = 1e-9
 
 #: A ray this close to parallel to an edge (|n . u| below it) is treated as parallel.
@@ -178,8 +178,16 @@ def ray_entry(
     hit = (s_in <= s_out) & (s_out >= 0.0) & ~outside_parallel
     edge = np.argmax(np.where(entering, cross, -np.inf), axis=-1)
     scale = 1.0 + float(np.max(np.abs(polygon.vertices))) + float(np.max(np.abs(p)))
-    n_tied = np.sum(entering & (np.abs(cross - s_in[..., None]) <= VERTEX_RTOL * scale), axis=-1)
-    at_vertex = hit & (n_tied > 1)
+    # The entry point is a vertex (two entry edges tie, or the ray grazes a corner).
+    cz, sz = np.cos(q[..., None, 2]), np.sin(q[..., None, 2])
+    vb = polygon.vertices
+    vx = q[..., None, 0] + cz * vb[:, 0] - sz * vb[:, 1]  # (..., E)
+    vy = q[..., None, 1] + sz * vb[:, 0] + cz * vb[:, 1]
+    s_fin = np.where(hit, s_in, 0.0)
+    ex = p[:, 0] + s_fin * u[:, 0]  # (..., N) entry points
+    ey = p[:, 1] + s_fin * u[:, 1]
+    gap = np.hypot(ex[..., None] - vx[..., None, :], ey[..., None] - vy[..., None, :])
+    at_vertex = hit & (np.min(gap, axis=-1) <= VERTEX_RTOL * scale)
 
     take = edge[..., None, None]
     n_e = np.take_along_axis(n, take, axis=-2)[..., 0, :]
