@@ -171,3 +171,27 @@ def test_validation() -> None:
         PrismGrasp(tri, 1.0, offsets=(1.0, 1.0))
     with pytest.raises(ParameterError, match="q"):
         evaluate(PrismGrasp(tri), np.zeros(2))
+
+
+def test_neighbourhood_check_for_non_smooth_points(grasp: PrismGrasp, search) -> None:  # type: ignore[no-untyped-def]
+    from simplehands.stability.prism_minima import _is_local_min
+
+    rng = np.random.default_rng(9)
+    m = search.minima[0]
+    assert _is_local_min(grasp, m.q, rng=rng)
+    # Half-way up the well's wall is not a minimum.
+    assert not _is_local_min(grasp, m.q + np.array([0.05, 0.0, 0.0]), rng=rng)
+    # A finger on a vertex sits on a ridge of U (min of two smooth branches), never a
+    # minimum: the check rejects it.
+    v = grasp.polygon.vertices
+    right = v[np.argmax(v[:, 0])]
+    assert not _is_local_min(grasp, np.array([1.0 - right[0], -right[1], 0.0]), rng=rng)
+
+
+def test_spec_round_trips_through_a_dict(grasp: PrismGrasp) -> None:
+    import json
+
+    for g in (grasp, grasp.flipped()):
+        back = PrismGrasp.from_dict(json.loads(json.dumps(g.to_dict())))
+        np.testing.assert_array_equal(back.polygon.vertices, g.polygon.vertices)
+        assert back.face == g.face and back.layout == g.layout and back.offsets == g.offsets

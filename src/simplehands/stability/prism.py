@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -119,6 +120,31 @@ class PrismGrasp:
             height,
             layout,
             (LARGE_OFFSET,) * layout.n_fingers,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-data form (JSON/TOML-able); :meth:`from_dict` inverts it."""
+        return {
+            "vertices": self.polygon.vertices.tolist(),
+            "height": self.height,
+            "palm_radius": self.layout.palm_radius,
+            "angles": list(self.layout.angles),
+            "offsets": list(self.offsets),
+            "stiffness": self.stiffness,
+            "face": self.face,
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> PrismGrasp:
+        """The spec from :meth:`to_dict` output."""
+        layout = FingerLayout(float(d["palm_radius"]), tuple(d["angles"]))
+        return cls(
+            ConvexPolygon(np.asarray(d["vertices"], dtype=np.float64)),
+            float(d["height"]),
+            layout,
+            tuple(float(o) for o in d["offsets"]),
+            float(d["stiffness"]),
+            str(d["face"]),
         )
 
     def flipped(self) -> PrismGrasp:

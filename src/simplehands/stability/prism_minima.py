@@ -192,8 +192,8 @@ def descend(
 def _is_local_min(grasp: PrismGrasp, q: NDArray[np.float64], *, rng: np.random.Generator) -> bool:
     """No sampled point within PROBE_RADIUS of ``q`` has lower U (the kink check)."""
     d = rng.normal(size=(PROBE_SAMPLES, 3))
+    d = d / np.linalg.norm(d, axis=-1, keepdims=True)
     d *= PROBE_RADIUS * rng.uniform(0.05, 1.0, size=(PROBE_SAMPLES, 1))
-    d /= np.linalg.norm(d, axis=-1, keepdims=True) / PROBE_RADIUS
     u0 = float(potential(grasp, q))
     return bool(np.all(potential(grasp, q + d) >= u0 - 1e-14))
 
