@@ -195,3 +195,14 @@ def test_spec_round_trips_through_a_dict(grasp: PrismGrasp) -> None:
         back = PrismGrasp.from_dict(json.loads(json.dumps(g.to_dict())))
         np.testing.assert_array_equal(back.polygon.vertices, g.polygon.vertices)
         assert back.face == g.face and back.layout == g.layout and back.offsets == g.offsets
+
+
+def test_encoder_triples_are_the_six_permutations(search) -> None:  # type: ignore[no-untyped-def]
+    # Rotating by 2 pi / 3 relabels the fingers cyclically; the mirror swaps fingers
+    # 1 and 2 (a transposition): the six minima show the six orderings of one triple.
+    thetas = np.array([m.theta for m in search.minima])
+    np.testing.assert_allclose(
+        np.sort(thetas, axis=1), np.sort(thetas[0])[None].repeat(6, 0), atol=1e-8
+    )
+    orders = {tuple(np.argsort(t)) for t in thetas}
+    assert len(orders) == 6

@@ -126,6 +126,13 @@ def prism(
             f"  {m.face:>4} {m.orbit:>5} {m.q[0]:8.4f} {m.q[1]:8.4f} {math.degrees(m.q[2]):10.3f}"
             f" {m.energy:9.5f}   {eig:<20} {m.smooth}"
         )
+    pairs = mirror_pairs(search.minima)
+    if pairs:
+        lines.append(
+            "  flipped = face up mirrored across the x axis (x, -y, -psi): "
+            + ", ".join(f"{i}<->{j}" for i, j in pairs)
+            + " (indices in the list above)"
+        )
     for face, c in search.starts.items():
         lines.append(
             f"  starts face {face}: {c['minimum']} reached a minimum, {c['escaped']} let the"
