@@ -43,6 +43,12 @@ def test_prism_summary_and_custom_vertices() -> None:
     assert "stable poses" in res.output
 
 
+def test_prism_general_offsets() -> None:
+    out = run_json("prism", "--offset", "1.3", "--starts", "30")
+    assert out["prism"]["offset"] == 1.3
+    assert all(min(m["hessian_eigenvalues"]) > 0 for m in out["minima"])
+
+
 def test_nonisolated_json(tmp_path: Path) -> None:
     plot = tmp_path / "path.png"
     out = run_json("nonisolated", "--plot", str(plot))
@@ -70,6 +76,7 @@ def test_nonisolated_json(tmp_path: Path) -> None:
         ["prism", "--height", "nan"],
         ["prism", "--sides", "7", "7", "7"],  # too big for the pivots
         ["prism", "--starts", "0"],
+        ["prism", "--offset", "nan"],
         ["nonisolated", "--half-length", "0.1"],
         ["nonisolated", "--height", "-1"],
     ],

@@ -52,6 +52,12 @@ def parse_vertices(text: str) -> list[tuple[float, float]]:
     default=None,
     help='Any convex section instead of --sides: "x1,y1 x2,y2 ...".',
 )
+@click.option(
+    "--offset",
+    type=float,
+    default=None,
+    help="Spring offset theta_0 of every finger, rad (default pi/2: large offsets).",
+)
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random starts.")
 @click.option("--starts", type=int, default=200, show_default=True, help="Random starts per face.")
 @click.option(
@@ -67,6 +73,7 @@ def prism(
     height: float,
     palm_radius: float,
     vertices: str | None,
+    offset: float | None,
     seed: int,
     starts: int,
     plot_path: Path | None,
@@ -77,7 +84,7 @@ def prism(
 
     import numpy as np
 
-    from simplehands.errors import check_int_range
+    from simplehands.errors import check_finite, check_int_range
     from simplehands.geometry.polygon import ConvexPolygon
     from simplehands.stability.layout import FingerLayout
     from simplehands.stability.prism import LARGE_OFFSET, PrismGrasp
@@ -90,13 +97,15 @@ def prism(
         else ConvexPolygon.from_side_lengths(*sides)
     )
     layout = FingerLayout.equally_spaced(3, palm_radius)
-    grasp = PrismGrasp(polygon, height, layout, (LARGE_OFFSET,) * 3)
+    theta0 = LARGE_OFFSET if offset is None else check_finite("--offset", offset)
+    grasp = PrismGrasp(polygon, height, layout, (theta0,) * 3)
     search = find_minima(grasp, rng=np.random.default_rng(seed), starts=starts)
     result: dict[str, Any] = {
         "prism": {
             "vertices": grasp.polygon.vertices.tolist(),
             "height": grasp.height,
             "palm_radius": palm_radius,
+            "offset": theta0,
         },
         "minima": [m.to_dict() for m in search.minima],
         "orbits": [list(o) for o in search.orbits],
@@ -135,8 +144,8 @@ def prism(
         )
     for face, c in search.starts.items():
         lines.append(
-            f"  starts face {face}: {c['minimum']} reached a minimum, {c['escaped']} let the"
-            f" prism slip off a finger, {c['unconverged'] + c['saddle']} other"
+            f"  starts face {face}: {c['minimum']} reached a minimum, {c['escaped']} ended with"
+            f" a finger off the prism (no grasp), {c['unconverged'] + c['saddle']} other"
         )
     if plot_path is not None:
         lines.append(f"wrote {plot_path}")
