@@ -77,6 +77,8 @@ def test_nonisolated_json(tmp_path: Path) -> None:
         ["prism", "--sides", "7", "7", "7"],  # too big for the pivots
         ["prism", "--starts", "0"],
         ["prism", "--offset", "nan"],
+        ["prism", "--palm-radius", "2"],  # the 3-4-5 prism no longer fits
+        ["prism", "--palm-radius", "-1"],
         ["nonisolated", "--half-length", "0.1"],
         ["nonisolated", "--height", "-1"],
     ],

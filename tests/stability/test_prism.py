@@ -206,3 +206,17 @@ def test_encoder_triples_are_the_six_permutations(search) -> None:  # type: igno
     )
     orders = {tuple(np.argsort(t)) for t in thetas}
     assert len(orders) == 6
+
+
+def test_small_offset_finger_rests_short_of_the_prism() -> None:
+    # Square as in the hand-derived test: finger 0 would touch at atan2(3, 1.5) =
+    # 1.107 rad; with theta_0 = 1.0 it stops at its offset, untouched, no force.
+    sq = ConvexPolygon(np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]]))
+    g = PrismGrasp(sq, 1.5, offsets=(1.0, 1.3, 1.3))
+    st = evaluate(g, np.zeros(3))
+    assert not st.contact[0] and st.theta[0] == 1.0
+    assert st.contact[1] and st.contact[2]
+    # Only fingers 1 and 2 contribute, and they push symmetrically about the x axis.
+    s1 = (2 * math.sqrt(3) - 1) / (math.sqrt(3) / 2)
+    assert st.energy == pytest.approx((1.3 - math.atan2(s1, 1.5)) ** 2)
+    assert st.grad[1] == pytest.approx(0.0, abs=SYMMETRY_TOL)
