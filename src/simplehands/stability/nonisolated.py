@@ -29,6 +29,7 @@ from scipy.optimize import brentq
 
 from simplehands.errors import ParameterError, check_positive
 from simplehands.geometry.polygon import ConvexPolygon
+from simplehands.geometry.section import ray_entry
 from simplehands.stability.layout import FingerLayout
 from simplehands.stability.prism import (
     DEFAULT_PALM_RADIUS,
@@ -237,6 +238,4 @@ def _null_vector(grasp: PrismGrasp, q: NDArray[np.float64]) -> NDArray[np.float6
 
 
 def _edges(grasp: PrismGrasp, q: NDArray[np.float64]) -> NDArray[np.int64]:
-    from simplehands.geometry.section import ray_entry
-
     return ray_entry(grasp.polygon, q, grasp.ray_origins, grasp.ray_directions).edge

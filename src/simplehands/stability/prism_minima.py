@@ -20,9 +20,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from simplehands.errors import check_int_range
+from simplehands.geometry.section import ray_entry
 from simplehands.stability.prism import (
     PrismGrasp,
     evaluate,
+    mirror_configuration,
     potential,
     rotate_configuration,
     wrap_angle,
@@ -272,8 +274,6 @@ def find_minima(
 
 
 def _entry_edges(grasp: PrismGrasp, q: NDArray[np.float64]) -> NDArray[np.int64]:
-    from simplehands.geometry.section import ray_entry
-
     return ray_entry(grasp.polygon, q, grasp.ray_origins, grasp.ray_directions).edge
 
 
@@ -325,8 +325,6 @@ def mirror_pairs(minima: tuple[PrismMinimum, ...] | list[PrismMinimum]) -> list[
     mirror image of a face-up pose, ``(x, -y, -psi)``, is a pose of the flipped prism
     with the same energy: the flipped minima are the face-up ones mirrored.
     """
-    from simplehands.stability.prism import mirror_configuration
-
     pairs = []
     for i, m in enumerate(minima):
         if m.face != "up":
