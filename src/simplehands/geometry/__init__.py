@@ -31,6 +31,13 @@ from simplehands.geometry.resting import (
     resting_poses,
     sample_resting_poses,
 )
+from simplehands.geometry.section import (
+    RayEntry,
+    edge_normals,
+    enclosing_radius,
+    ray_entry,
+    support,
+)
 from simplehands.geometry.shapes import Shape
 from simplehands.geometry.symmetry import SymmetryGroup, box_symmetry, prism_symmetry
 
@@ -43,6 +50,7 @@ __all__ = [
     "MeshObject",
     "ObjectSpec",
     "Prism",
+    "RayEntry",
     "RestingPose",
     "Shape",
     "Sphere",
@@ -50,6 +58,8 @@ __all__ = [
     "box_symmetry",
     "canonical_pose",
     "canonical_quat",
+    "edge_normals",
+    "enclosing_radius",
     "make_object",
     "make_pose",
     "merge_equivalent",
@@ -59,7 +69,9 @@ __all__ = [
     "pose_error",
     "pose_invert",
     "prism_symmetry",
+    "ray_entry",
     "resting_poses",
     "rotation_distance",
     "sample_resting_poses",
+    "support",
 ]
