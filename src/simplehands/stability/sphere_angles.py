@@ -125,13 +125,15 @@ def finger_angle_derivatives(
     sin = -layout.pivots[:, 1] / layout.palm_radius
     ja = np.stack([cos, sin], axis=-1)  # da/d(x, y), (N, 2)
     jb = np.stack([sin, -cos], axis=-1)  # db/d(x, y), (N, 2)
-    grad = th_a[..., None] * ja + th_b[..., None] * jb
-    hess = (
-        th_aa[..., None, None] * (ja[:, :, None] * ja[:, None, :])
-        + th_ab[..., None, None]
-        * (ja[:, :, None] * jb[:, None, :] + jb[:, :, None] * ja[:, None, :])
-        + th_bb[..., None, None] * (jb[:, :, None] * jb[:, None, :])
-    )
+    # Where the finger cannot touch, the terms are inf/NaN; they are masked below.
+    with np.errstate(invalid="ignore"):
+        grad = th_a[..., None] * ja + th_b[..., None] * jb
+        hess = (
+            th_aa[..., None, None] * (ja[:, :, None] * ja[:, None, :])
+            + th_ab[..., None, None]
+            * (ja[:, :, None] * jb[:, None, :] + jb[:, :, None] * ja[:, None, :])
+            + th_bb[..., None, None] * (jb[:, :, None] * jb[:, None, :])
+        )
     invalid = np.isnan(theta)
     grad = np.where(invalid[..., None], np.nan, grad)
     hess = np.where(invalid[..., None, None], np.nan, hess)

@@ -1,0 +1,422 @@
+"""Basin of attraction of the centred sphere, and the barrier on its rim (Figs. 6, 7).
+
+The sphere moves quasi-statically: its centre follows the gradient flow
+dx/dt = -grad U(x) of the spring potential of :mod:`sphere`. It *leaves the hand*
+when a finger can no longer touch it, i.e. when the sphere centre crosses the edge
+of the domain
+
+    D = { (x, y) : |lateral_i| < r + rho for every finger i, and |(x, y)| < R },
+
+beyond which a finger's plane misses the sphere and it falls to its offset (the
+potential drops there, discontinuously), so nothing restrains the sphere on that side.
+Inside D a finger may still lose contact because its spring rests at its offset short
+of the sphere (small offsets); the potential is then piecewise C^1 and the flow goes on.
+
+The basin of the centre is the set of starts whose flow ends at the centre. Its area
+is found two ways: by classifying a grid of starts, and (more accurately) by
+bisection along rays, using the potential's D3 symmetry (rotation by 2 pi/3 and
+reflection in the x axis, for three equally spaced fingers) and the basin being star
+shaped about the centre (checked against the grid in the tests). The rim's lowest
+barrier is the energy of the lowest saddle of U on the rim above U(0); saddles are
+zeros of the gradient with an indefinite Hessian, found by Newton's method from many
+starts (:mod:`saddles`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from simplehands.errors import ParameterError, check_int_range
+from simplehands.stability.sphere import SphereGrasp, potential, potential_derivatives
+
+#: Descent outcomes.
+CAPTURED, ESCAPED, STALLED = 1, -1, 0
+
+#: Largest descent step, as a fraction of the sphere radius: small enough that a
+#: step cannot jump over the narrow valleys and ridges of the monkey saddle.
+STEP_FRACTION = 5e-3
+#: Armijo sufficient-decrease constant of the backtracking line search.
+ARMIJO = 1e-4
+#: A centre with smallest stiffness eigenvalue below this (k per R^2) is not
+#: certified stable (the crossover has eigenvalue ~1e-16, a round-off zero).
+STABLE_TOL = 1e-9
+
+
+def in_domain(grasp: SphereGrasp, xy: ArrayLike) -> NDArray[np.bool_]:
+    """Whether every finger can touch the sphere at ``xy`` (the set D above).
+
+    Parameters
+    ----------
+    xy : (..., 2) float
+        Sphere centres.
+
+    Returns
+    -------
+    inside : (...) bool
+    """
+    xy = np.asarray(xy, dtype=np.float64)
+    _, lateral = grasp.layout.finger_coordinates(xy)
+    rho = grasp.radius + grasp.finger_radius
+    inside_palm = np.hypot(xy[..., 0], xy[..., 1]) < grasp.layout.palm_radius
+    return np.asarray(np.all(np.abs(lateral) < rho, axis=-1) & inside_palm)
+
+
+@dataclass(frozen=True, slots=True)
+class CaptureRegion:
+    """A sublevel set around a stable centre that provably flows to it.
+
+    K = {|x| < radius, U(x) - U(0) < level}. The Hessian is positive definite on
+    the disk, and U - U(0) >= level on its circle, so the flow (which lowers U) can
+    never leave K and, U being strictly convex there, ends at the centre.
+    """
+
+    radius: float
+    level: float
+    u0: float
+
+    def contains(self, xy: NDArray[np.float64], u: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """(...) bool: whether the points (with potentials ``u``) lie in K."""
+        r = np.hypot(xy[..., 0], xy[..., 1])
+        return np.asarray((r < self.radius) & (u - self.u0 < self.level))
+
+
+def centre_is_stable(grasp: SphereGrasp) -> bool:
+    """Whether the centred stiffness matrix is positive definite (beyond round-off)."""
+    h = potential_derivatives(grasp, np.zeros(2))[2]
+    return bool(np.linalg.eigvalsh(h)[0] > STABLE_TOL)
+
+
+def capture_region(grasp: SphereGrasp, *, n_check: int = 48) -> CaptureRegion | None:
+    """The largest checked disk where U is strictly convex, as a :class:`CaptureRegion`.
+
+    Starts at a quarter of the sphere radius and halves the radius until the Hessian
+    is positive definite on a polar grid of the disk. ``None`` for an unstable centre.
+    """
+    if not centre_is_stable(grasp):
+        return None
+    u0 = float(potential(grasp, np.zeros(2)))
+    phi = np.linspace(0.0, 2.0 * math.pi, n_check, endpoint=False)
+    radius = 0.25 * grasp.radius
+    for _ in range(60):
+        s = np.linspace(0.0, radius, 12)[1:]
+        pts = s[:, None, None] * np.stack([np.cos(phi), np.sin(phi)], -1)[None]
+        h = potential_derivatives(grasp, pts)[2]
+        # Positive definite 2x2: positive trace and determinant.
+        tr = h[..., 0, 0] + h[..., 1, 1]
+        det = h[..., 0, 0] * h[..., 1, 1] - h[..., 0, 1] ** 2
+        if np.all(in_domain(grasp, pts)) and np.all(tr > 0.0) and np.all(det > 0.0):
+            ring = potential(grasp, pts[-1]) - u0
+            return CaptureRegion(radius=radius, level=float(np.min(ring)), u0=u0)
+        radius *= 0.5
+    return None  # pragma: no cover - a positive definite centre always has such a disk
+
+
+def descend(
+    grasp: SphereGrasp,
+    starts: ArrayLike,
+    *,
+    capture: CaptureRegion | None = None,
+    max_steps: int = 4000,
+    step_fraction: float = STEP_FRACTION,
+) -> tuple[NDArray[np.int8], NDArray[np.float64]]:
+    """Quasi-static descent of many sphere positions at once.
+
+    Steepest descent with a per-point backtracking (Armijo) line search, each step
+    at most ``step_fraction * r`` long: U decreases monotonically and, with short
+    steps, the iterates follow the gradient flow's paths.
+
+    Parameters
+    ----------
+    grasp : SphereGrasp
+    starts : (n, 2) float
+        Start positions.
+    capture : CaptureRegion, optional
+        Region that counts as arrived; default :func:`capture_region`.
+    max_steps : int
+        Iteration limit; points still moving are ``STALLED`` (near a saddle or at
+        another equilibrium).
+    step_fraction : float
+        Largest step over the sphere radius.
+
+    Returns
+    -------
+    status : (n,) int8
+        ``CAPTURED`` (1), ``ESCAPED`` (-1) or ``STALLED`` (0).
+    final : (n, 2) float
+        Last positions.
+    """
+    x = np.array(starts, dtype=np.float64).reshape(-1, 2)
+    n = x.shape[0]
+    status = np.zeros(n, dtype=np.int8)
+    status[~in_domain(grasp, x)] = ESCAPED
+    moving = status == 0
+    cap = capture if capture is not None else capture_region(grasp)
+    h_max = step_fraction * grasp.radius
+    t = np.full(n, 1.0)  # per-point step "time", adapted
+    for _ in range(max_steps):
+        idx = np.nonzero(moving)[0]
+        if idx.size == 0:
+            break
+        xi = x[idx]
+        u, g, _ = potential_derivatives(grasp, xi)
+        if cap is not None:
+            done = cap.contains(xi, u)
+            status[idx[done]] = CAPTURED
+            moving[idx[done]] = False
+            keep = ~done
+            idx, xi, u, g = idx[keep], xi[keep], u[keep], g[keep]
+        gn = np.hypot(g[:, 0], g[:, 1])
+        step_t = np.minimum(t[idx], h_max / np.maximum(gn, 1e-300))
+        trial = xi - step_t[:, None] * g
+        out = ~in_domain(grasp, trial)
+        u_trial = potential(grasp, trial)
+        ok = ~out & (u_trial <= u - ARMIJO * step_t * gn * gn)
+        # A full-length step that leaves D goes the way the flow does: the sphere
+        # has been pushed past a finger's reach.
+        gone = out & (step_t * gn >= 0.999 * h_max)
+        status[idx[gone]] = ESCAPED
+        moving[idx[gone]] = False
+        x[idx[ok]] = trial[ok]
+        t[idx] = np.where(ok, 2.0 * step_t, 0.5 * step_t)
+        # Steps that shrink to nothing: a critical point that is not the centre.
+        moving[idx[t[idx] * gn < 1e-14 * grasp.radius]] = False
+    return status, x
+
+
+def _ray_edge(grasp: SphereGrasp, phi: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(m,) float: distance from the centre to the edge of D along each ray."""
+    rho = grasp.radius + grasp.finger_radius
+    diff = phi[:, None] - np.asarray(grasp.layout.angles)[None, :]
+    with np.errstate(divide="ignore"):
+        reach = rho / np.abs(np.sin(diff))  # |lateral_i| = s |sin(phi - phi_i)|
+    return np.asarray(np.minimum(np.min(reach, axis=-1), grasp.layout.palm_radius))
+
+
+def domain_extent(grasp: SphereGrasp) -> float:
+    """Largest distance (units of R) from the centre to the edge of D."""
+    phi = np.linspace(0.0, 2.0 * math.pi, 721)
+    return float(np.max(_ray_edge(grasp, phi)))
+
+
+def basin_radii(
+    grasp: SphereGrasp,
+    phi: ArrayLike,
+    *,
+    capture: CaptureRegion | None = None,
+    n_bisect: int = 20,
+) -> NDArray[np.float64]:
+    """Extent of the centre's basin along rays, by bisection on descent outcomes.
+
+    Assumes the basin is star shaped about the centre (each ray leaves it once);
+    the tests check this against a grid classification.
+
+    Parameters
+    ----------
+    phi : (m,) float, rad
+        Ray directions.
+    n_bisect : int
+        Bisection steps; the radius is known to ``edge / 2**n_bisect``.
+
+    Returns
+    -------
+    radius : (m,) float, units of R
+        0 for an unstable centre.
+    """
+    phi = np.atleast_1d(np.asarray(phi, dtype=np.float64))
+    cap = capture if capture is not None else capture_region(grasp)
+    if cap is None:
+        return np.zeros_like(phi)
+    edge = _ray_edge(grasp, phi) * (1.0 - 1e-12)
+    direction = np.stack([np.cos(phi), np.sin(phi)], -1)
+    # Points at the edge itself may be captured (rays toward a finger's pivot).
+    status, _ = descend(grasp, edge[:, None] * direction, capture=cap)
+    lo = np.where(status == CAPTURED, edge, 0.0)
+    hi = edge.copy()
+    todo = status != CAPTURED
+    for _ in range(n_bisect):
+        mid = 0.5 * (lo + hi)
+        st, _ = descend(grasp, (mid[:, None] * direction)[todo], capture=cap)
+        inside = np.zeros_like(todo)
+        inside[todo] = st == CAPTURED
+        lo = np.where(todo & inside, mid, lo)
+        hi = np.where(todo & ~inside, mid, hi)
+    return np.asarray(0.5 * (lo + hi) * todo + lo * ~todo, dtype=np.float64)
+
+
+def _check_symmetric(grasp: SphereGrasp) -> None:
+    n = grasp.layout.n_fingers
+    expected = np.arange(n) * 2.0 * math.pi / n
+    if not np.allclose(np.asarray(grasp.layout.angles), expected, atol=1e-12) or (
+        len(set(grasp.offsets)) != 1
+    ):
+        raise ParameterError(
+            "grasp",
+            grasp.layout.angles,
+            "equally spaced fingers (finger 0 on +x) with equal offsets for the symmetric "
+            "basin computation",
+        )
+
+
+def basin_area_polar(
+    grasp: SphereGrasp, *, n_angles: int = 24, n_bisect: int = 20
+) -> tuple[float, NDArray[np.float64], NDArray[np.float64]]:
+    """Basin area from its radius along rays of one symmetry sector.
+
+    With N equally spaced fingers and equal offsets U has the dihedral symmetry D_N,
+    so the sector 0 <= phi <= pi/N, mirrored and rotated, is the whole basin. The
+    area 2N * integral of radius^2/2 over the sector is integrated by Simpson's rule.
+
+    Returns
+    -------
+    area : float, R^2
+    phi : (m,) float, rad
+        Ray directions over the whole circle (for drawing the rim).
+    radius : (m,) float, R
+        Basin radius along them.
+    """
+    from scipy.integrate import simpson
+
+    _check_symmetric(grasp)
+    n_angles = check_int_range("n_angles", n_angles, 4)
+    n = grasp.layout.n_fingers
+    sector = np.linspace(0.0, math.pi / n, n_angles + 1)
+    rad = basin_radii(grasp, sector, n_bisect=n_bisect)
+    area = 2.0 * n * float(simpson(0.5 * rad * rad, x=sector))
+    # Unfold the sector: mirror, then rotate by 2 pi / N.
+    half = np.concatenate([sector, 2.0 * math.pi / n - sector[-2::-1]])
+    half_r = np.concatenate([rad, rad[-2::-1]])
+    phi_all = np.concatenate([half[:-1] + 2.0 * math.pi * k / n for k in range(n)])
+    r_all = np.concatenate([half_r[:-1]] * n)
+    return area, np.append(phi_all, phi_all[0] + 2.0 * math.pi), np.append(r_all, r_all[0])
+
+
+def classify_grid(
+    grasp: SphereGrasp, xs: ArrayLike, ys: ArrayLike
+) -> NDArray[np.int8]:
+    """Descent outcome from every node of a grid.
+
+    Parameters
+    ----------
+    xs : (nx,) float, ys : (ny,) float
+        Grid lines, units of R.
+
+    Returns
+    -------
+    status : (ny, nx) int8
+        ``CAPTURED``, ``ESCAPED`` or ``STALLED`` (all ``ESCAPED``/``STALLED`` for an
+        unstable centre).
+    """
+    xg, yg = np.meshgrid(np.asarray(xs, np.float64), np.asarray(ys, np.float64))
+    pts = np.stack([xg, yg], -1).reshape(-1, 2)
+    status, _ = descend(grasp, pts)
+    return status.reshape(xg.shape)
+
+
+def basin_area_grid(grasp: SphereGrasp, n: int) -> float:
+    """Basin area (R^2) by counting captured nodes of an n x n grid over the domain."""
+    n = check_int_range("n", n, 3)
+    half = domain_extent(grasp)
+    xs = np.linspace(-half, half, n)
+    status = classify_grid(grasp, xs, xs)
+    return float(np.count_nonzero(status == CAPTURED) * (xs[1] - xs[0]) ** 2)
+
+
+@dataclass(frozen=True, slots=True)
+class Basin:
+    """The centred sphere's basin of attraction and the barrier on its rim.
+
+    Attributes
+    ----------
+    stable : bool
+        Positive-definite centred stiffness; otherwise the basin is empty.
+    area : float, R^2
+        Basin area (0 for an unstable centre).
+    barrier : float or None, k rad^2
+        Lowest saddle on the rim minus U(0); ``None`` when no saddle bounds the basin
+        (unstable centre, or a rim made only of the domain's edge).
+    saddles : (m, 2) float, R
+        Saddles of U on the basin's rim (those with an unstable branch that descends
+        to the centre).
+    saddle_energies : (m,) float
+        U(saddle) - U(0).
+    phi, radius : (p,) float
+        The rim in polar form about the centre (rad, R).
+    """
+
+    stable: bool
+    area: float
+    barrier: float | None
+    saddles: NDArray[np.float64]
+    saddle_energies: NDArray[np.float64]
+    phi: NDArray[np.float64]
+    radius: NDArray[np.float64]
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-able summary (the CLI's keys)."""
+        return {
+            "stable": self.stable,
+            "area": self.area,
+            "barrier": self.barrier,
+            "saddles": self.saddles.tolist(),
+            "saddle_energies": self.saddle_energies.tolist(),
+        }
+
+
+#: Offset from a saddle along its unstable direction before descending (units of r).
+SADDLE_KICK = 1e-4
+
+
+def rim_saddles(
+    grasp: SphereGrasp, capture: CaptureRegion | None = None
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Saddles of U on the rim of the centre's basin, and U there minus U(0).
+
+    A saddle lies on the rim when one branch of its unstable manifold descends to
+    the centre: kicked off the saddle either way along the Hessian's negative
+    eigenvector, one side is captured.
+    """
+    from simplehands.stability.saddles import saddle_points
+
+    cap = capture if capture is not None else capture_region(grasp)
+    pts, energies, hess = saddle_points(grasp)
+    if cap is None or pts.shape[0] == 0:
+        return np.zeros((0, 2)), np.zeros(0)
+    _, vec = np.linalg.eigh(hess)
+    down = vec[:, :, 0]  # eigenvector of the negative eigenvalue
+    kick = SADDLE_KICK * grasp.radius
+    starts = np.concatenate([pts + kick * down, pts - kick * down])
+    status, _ = descend(grasp, starts, capture=cap)
+    m = pts.shape[0]
+    on_rim = (status[:m] == CAPTURED) | (status[m:] == CAPTURED)
+    return pts[on_rim], energies[on_rim] - cap.u0
+
+
+def basin(grasp: SphereGrasp, *, n_angles: int = 24, n_bisect: int = 20) -> Basin:
+    """Basin of attraction of the centred pose, its area and its lowest barrier.
+
+    Parameters
+    ----------
+    grasp : SphereGrasp
+        Equally spaced fingers with equal offsets (the symmetric problem of Sec. 2.2).
+    n_angles, n_bisect : int
+        Rays in one symmetry sector and bisection steps along each (see
+        :func:`basin_area_polar`).
+
+    Returns
+    -------
+    Basin
+    """
+    _check_symmetric(grasp)
+    cap = capture_region(grasp)
+    if cap is None:
+        # An unstable (or degenerate, at the crossover) centre attracts no open set.
+        empty = np.zeros(0)
+        return Basin(False, 0.0, None, np.zeros((0, 2)), empty, empty, empty)
+    area, phi, radius = basin_area_polar(grasp, n_angles=n_angles, n_bisect=n_bisect)
+    saddles, energies = rim_saddles(grasp, cap)
+    barrier = float(np.min(energies)) if energies.size else None
+    return Basin(True, area, barrier, saddles, energies, phi, radius)
