@@ -294,9 +294,7 @@ def basin_area_polar(
     return area, np.append(phi_all, phi_all[0] + 2.0 * math.pi), np.append(r_all, r_all[0])
 
 
-def classify_grid(
-    grasp: SphereGrasp, xs: ArrayLike, ys: ArrayLike
-) -> NDArray[np.int8]:
+def classify_grid(grasp: SphereGrasp, xs: ArrayLike, ys: ArrayLike) -> NDArray[np.int8]:
     """Descent outcome from every node of a grid.
 
     Parameters

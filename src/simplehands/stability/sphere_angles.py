@@ -14,10 +14,14 @@ line finger (rho = 0) to the simulated cylinders.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from simplehands.stability.layout import FingerLayout
+
+_Arr = Any  # real or complex ndarray (or scalar)
 
 
 def finger_angles(
@@ -107,24 +111,9 @@ def finger_angle_derivatives(
     xy = np.asarray(xy, dtype=np.float64)
     theta = finger_angles(xy, radius, layout, finger_radius=finger_radius)
     a, b = layout.finger_coordinates(xy)
-    z = radius
-    rho = radius + finger_radius
     with np.errstate(invalid="ignore", divide="ignore"):
-        c_ = rho * rho - b * b
-        t_ = a * a + b * b + z * z - rho * rho
-        s_ = a * a + z * z
-        q = np.sqrt(c_ / t_)
-        ct = c_ * t_
-        th_a = (z + a * q) / s_
-        th_b = b / np.sqrt(ct)
-        th_aa = ((q - a * a * q / t_) * s_ - 2.0 * a * (z + a * q)) / (s_ * s_)
-        th_ab = -a * b / (np.sqrt(c_) * t_ * np.sqrt(t_))
-        th_bb = (ct - b * b * (c_ - t_)) / (ct * np.sqrt(ct))
-    # d(a, b)/d(x, y) = [[-cos, -sin], [-sin, cos]] for each finger.
-    cos = -layout.pivots[:, 0] / layout.palm_radius
-    sin = -layout.pivots[:, 1] / layout.palm_radius
-    ja = np.stack([cos, sin], axis=-1)  # da/d(x, y), (N, 2)
-    jb = np.stack([sin, -cos], axis=-1)  # db/d(x, y), (N, 2)
+        _, th_a, th_b, th_aa, th_ab, th_bb = local_angle_terms(a, b, radius, radius + finger_radius)
+    ja, jb = finger_jacobians(layout)
     # Where the finger cannot touch, the terms are inf/NaN; they are masked below.
     with np.errstate(invalid="ignore"):
         grad = th_a[..., None] * ja + th_b[..., None] * jb
@@ -138,6 +127,38 @@ def finger_angle_derivatives(
     grad = np.where(invalid[..., None], np.nan, grad)
     hess = np.where(invalid[..., None, None], np.nan, hess)
     return theta, grad, hess
+
+
+def local_angle_terms(a: _Arr, b: _Arr, z: float, rho: float) -> tuple[_Arr, ...]:
+    """The finger angle and its derivatives in the finger's own coordinates (a, b).
+
+    Pure algebra plus ``sqrt`` and ``arctan``, so it also accepts complex ``a``, ``b``
+    (complex-step differentiation in :mod:`cubic`); the angle uses
+    ``atan(z / a)``, equal to ``atan2(z, a)`` for a > 0 (the sphere on the palm side
+    of the pivot). Returns theta, theta_a, theta_b, theta_aa, theta_ab, theta_bb.
+    """
+    c_ = rho * rho - b * b
+    t_ = a * a + b * b + z * z - rho * rho
+    s_ = a * a + z * z
+    q = np.sqrt(c_ / t_)
+    ct = c_ * t_
+    theta = 0.5 * np.pi - np.arctan(z / a) - np.arctan(np.sqrt(c_) / np.sqrt(t_))
+    th_a = (z + a * q) / s_
+    th_b = b / np.sqrt(ct)
+    th_aa = ((q - a * a * q / t_) * s_ - 2.0 * a * (z + a * q)) / (s_ * s_)
+    th_ab = -a * b / (np.sqrt(c_) * t_ * np.sqrt(t_))
+    th_bb = (ct - b * b * (c_ - t_)) / (ct * np.sqrt(ct))
+    return theta, th_a, th_b, th_aa, th_ab, th_bb
+
+
+def finger_jacobians(layout: FingerLayout) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Rows d a_i / d(x, y) and d b_i / d(x, y), each (N, 2), of every finger.
+
+    d(a, b)/d(x, y) = [[-cos phi_i, -sin phi_i], [-sin phi_i, cos phi_i]]; constant.
+    """
+    cos = -layout.pivots[:, 0] / layout.palm_radius
+    sin = -layout.pivots[:, 1] / layout.palm_radius
+    return np.stack([cos, sin], axis=-1), np.stack([sin, -cos], axis=-1)
 
 
 def center_contact_angle(radius: float, palm_radius: float, finger_radius: float = 0.0) -> float:

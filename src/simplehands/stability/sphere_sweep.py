@@ -23,6 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 from simplehands.errors import ParameterError, check_int_range, check_nonnegative, check_positive
 from simplehands.stability.layout import FingerLayout
 from simplehands.stability.sphere import LARGE_OFFSET, crossover_ratio
+from simplehands.stability.sphere_angles import finger_jacobians, local_angle_terms
 
 #: Default sweep: the paper's Fig. 5 spans sphere sizes up to r = R.
 DEFAULT_N_RATIOS = 200
@@ -71,22 +72,12 @@ def center_hessians(
     big_r = layout.palm_radius
     r = ratio * big_r
     rho = r + finger_radius * big_r
-    c_ = rho * rho
-    t_ = big_r * big_r + r * r - c_
-    s_ = big_r * big_r + r * r
-    q = np.sqrt(c_ / t_)
-    th_a = (r + big_r * q) / s_
-    th_aa = ((q - big_r * big_r * q / t_) * s_ - 2.0 * big_r * (r + big_r * q)) / (s_ * s_)
-    th_bb = 1.0 / np.sqrt(c_ * t_)
-    theta_c = 0.5 * np.pi - np.arctan2(r, big_r) - np.arctan2(rho, np.sqrt(t_))
+    theta_c, th_a, _, th_aa, _, th_bb = local_angle_terms(big_r, 0.0 * r, r, rho)
     offset = LARGE_OFFSET if offset_delta is None else theta_c + offset_delta
     d = np.maximum(offset - theta_c, 0.0)  # (n,)
     # Only fingers that push (d > 0) contribute; with equal d all are alike.
     active = (d > 0.0).astype(np.float64)
-    cos = -layout.pivots[:, 0] / big_r
-    sin = -layout.pivots[:, 1] / big_r
-    ja = np.stack([cos, sin], axis=-1)
-    jb = np.stack([sin, -cos], axis=-1)
+    ja, jb = finger_jacobians(layout)
     aa = np.einsum("ni,nj->ij", ja, ja)
     bb = np.einsum("ni,nj->ij", jb, jb)
     coef_aa = active * (th_a * th_a - d * th_aa)
@@ -209,4 +200,3 @@ def crossover_by_bisection(
         else:
             hi = mid
     return 0.5 * (lo + hi)
-
