@@ -418,3 +418,10 @@ def basin(grasp: SphereGrasp, *, n_angles: int = 24, n_bisect: int = 20) -> Basi
     saddles, energies = rim_saddles(grasp, cap)
     barrier = float(np.min(energies)) if energies.size else None
     return Basin(True, area, barrier, saddles, energies, phi, radius)
+
+
+def domain_boundary(grasp: SphereGrasp, n: int = 721) -> NDArray[np.float64]:
+    """(n, 2) float: the edge of D (where a finger's plane leaves the sphere), closed."""
+    phi = np.linspace(0.0, 2.0 * math.pi, n)
+    s = _ray_edge(grasp, phi)
+    return np.stack([s * np.cos(phi), s * np.sin(phi)], -1)
