@@ -13,9 +13,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from numpy.typing import NDArray  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from numpy.typing import NDArray
 
 
 def plot_eigenvalues(
@@ -103,7 +103,10 @@ class SurfacePanel:
 
 def _draw_surface(ax: Any, panel: SurfacePanel) -> None:
     u = np.ma.masked_invalid(panel.u)
-    span = float(np.nanmax(np.abs(panel.u))) if np.isfinite(panel.u).any() else 1.0
+    finite = np.abs(panel.u[np.isfinite(panel.u)])
+    # A robust colour range: the steep walls near the domain edge would wash out
+    # the saddle structure near the centre.
+    span = float(np.percentile(finite, 90)) if finite.size else 1.0
     span = span if span > 0.0 else 1.0
     levels = np.linspace(-span, span, 41)
     cf = ax.contourf(panel.x, panel.y, u, levels=levels, cmap="RdBu_r", extend="both")

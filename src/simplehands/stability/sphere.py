@@ -221,3 +221,40 @@ def crossover_ratio(
         return None
     i = int(change[0])
     return float(brentq(eig, grid[i], grid[i + 1], xtol=1e-15, rtol=max(rtol, 4e-16)))
+
+
+#: Most fingers the symmetric model accepts (beyond this the hand is a cup).
+MAX_FINGERS = 64
+
+
+def make_grasp(
+    ratio: float,
+    *,
+    offset_delta: float | None = None,
+    n_fingers: int = 3,
+    finger_radius: float = 0.0,
+) -> SphereGrasp:
+    """A validated symmetric grasp in units of R (palm radius 1, k = 1).
+
+    Parameters
+    ----------
+    ratio : float
+        r/R in (0, 1].
+    offset_delta : float, optional
+        Small offsets theta_0 = theta_c + delta (delta > 0, rad); ``None``: large.
+    n_fingers : int
+        Equally spaced fingers, 3 to ``MAX_FINGERS``. With fewer than three the
+        centred sphere is not held in the palm plane: one finger pushes it off the
+        palm, and two leave it free to roll out sideways between them.
+    finger_radius : float
+        Cylindrical finger radius, units of R, in [0, 1).
+    """
+    from simplehands.errors import check_int_range, check_range
+
+    r = check_range("ratio", ratio, 0.0, 1.0, low_open=True)
+    n = check_int_range("fingers", n_fingers, 3, MAX_FINGERS)
+    rho = check_range("finger_radius", finger_radius, 0.0, 1.0, high_open=True)
+    layout = FingerLayout.equally_spaced(n, 1.0)
+    if offset_delta is None:
+        return SphereGrasp.large_offsets(r, layout, finger_radius=rho)
+    return SphereGrasp.small_offsets(r, offset_delta, layout, finger_radius=rho)

@@ -129,7 +129,7 @@ def finger_angle_derivatives(
     return theta, grad, hess
 
 
-def local_angle_terms(a: _Arr, b: _Arr, z: float, rho: float) -> tuple[_Arr, ...]:
+def local_angle_terms(a: _Arr, b: _Arr, z: _Arr, rho: _Arr) -> tuple[_Arr, ...]:
     """The finger angle and its derivatives in the finger's own coordinates (a, b).
 
     Pure algebra plus ``sqrt`` and ``arctan``, so it also accepts complex ``a``, ``b``

@@ -63,8 +63,11 @@ def _zoom_half_width(grasp: Any, result: Any) -> float:
     from simplehands.stability.saddles import saddle_points
 
     pts = result.saddles if result.saddles.size else saddle_points(grasp)[0]
-    if pts.size:
-        return 1.6 * float(np.min(np.hypot(pts[:, 0], pts[:, 1])))
+    dist = np.hypot(pts[:, 0], pts[:, 1])
+    # A degenerate centre (the crossover) can come back as a round-off "saddle".
+    dist = dist[dist > 1e-3 * grasp.radius]
+    if dist.size:
+        return 1.6 * float(np.min(dist))
     return 0.1 * grasp.radius
 
 
