@@ -86,7 +86,9 @@ def test_cubic_term_is_three_fold_symmetric(crossover_grasp: SphereGrasp) -> Non
     # Rotating the hand's frame by 2 pi/3 leaves the term unchanged.
     phi = np.linspace(0.0, 2 * math.pi, 13)
     f = cubic.c * np.cos(3 * phi) + cubic.s * np.sin(3 * phi)
-    g = cubic.c * np.cos(3 * (phi + 2 * math.pi / 3)) + cubic.s * np.sin(3 * (phi + 2 * math.pi / 3))
+    g = cubic.c * np.cos(3 * (phi + 2 * math.pi / 3)) + cubic.s * np.sin(
+        3 * (phi + 2 * math.pi / 3)
+    )
     np.testing.assert_allclose(f, g, atol=1e-12)
 
 

@@ -234,17 +234,29 @@ def basin_radii(
     direction = np.stack([np.cos(phi), np.sin(phi)], -1)
     # Points at the edge itself may be captured (rays toward a finger's pivot).
     status, _ = descend(grasp, edge[:, None] * direction, capture=cap)
-    lo = np.where(status == CAPTURED, edge, 0.0)
-    hi = edge.copy()
     todo = status != CAPTURED
-    for _ in range(n_bisect):
-        mid = 0.5 * (lo + hi)
-        st, _ = descend(grasp, (mid[:, None] * direction)[todo], capture=cap)
-        inside = np.zeros_like(todo)
-        inside[todo] = st == CAPTURED
-        lo = np.where(todo & inside, mid, lo)
-        hi = np.where(todo & ~inside, mid, hi)
-    return np.asarray(0.5 * (lo + hi) * todo + lo * ~todo, dtype=np.float64)
+    lo = np.where(todo, 0.0, edge)
+    hi = edge.copy()
+    # Multisection: SPLIT - 1 descents per ray and round cut the bracket by SPLIT,
+    # log2(SPLIT) bisection steps in one batched descent (the cost of a descent is
+    # per-iteration overhead, nearly independent of how many points it carries).
+    k = np.arange(1, _SPLIT)
+    for _ in range(math.ceil(n_bisect / math.log2(_SPLIT))):
+        frac = lo[todo, None] + (hi - lo)[todo, None] * (k / _SPLIT)[None, :]  # (m, SPLIT-1)
+        pts = frac[..., None] * direction[todo][:, None, :]
+        st, _ = descend(grasp, pts.reshape(-1, 2), capture=cap)
+        captured = (st == CAPTURED).reshape(frac.shape)
+        # The first start not captured along the ray bounds the rim from above.
+        first_out = np.where(captured.all(axis=1), _SPLIT - 1, np.argmin(captured, axis=1))
+        width = (hi - lo)[todo]
+        new_lo = lo[todo] + width * first_out / _SPLIT
+        new_hi = lo[todo] + width * (first_out + 1) / _SPLIT
+        lo[todo], hi[todo] = new_lo, new_hi
+    return np.asarray(np.where(todo, 0.5 * (lo + hi), lo), dtype=np.float64)
+
+
+#: Brackets are cut into this many pieces per multisection round.
+_SPLIT = 8
 
 
 def _check_symmetric(grasp: SphereGrasp) -> None:
@@ -262,13 +274,15 @@ def _check_symmetric(grasp: SphereGrasp) -> None:
 
 
 def basin_area_polar(
-    grasp: SphereGrasp, *, n_angles: int = 24, n_bisect: int = 20
+    grasp: SphereGrasp, *, n_angles: int = 48, n_bisect: int = 20
 ) -> tuple[float, NDArray[np.float64], NDArray[np.float64]]:
     """Basin area from its radius along rays of one symmetry sector.
 
     With N equally spaced fingers and equal offsets U has the dihedral symmetry D_N,
     so the sector 0 <= phi <= pi/N, mirrored and rotated, is the whole basin. The
-    area 2N * integral of radius^2/2 over the sector is integrated by Simpson's rule.
+    area 2N * integral of radius^2/2 over the sector is integrated by the trapezoidal rule
+    (the radius has kinks where the rim leaves the domain's edge, which defeat
+    higher-order rules; the trapezoid's error falls steadily as O(h^2)).
 
     Returns
     -------
@@ -278,14 +292,14 @@ def basin_area_polar(
     radius : (m,) float, R
         Basin radius along them.
     """
-    from scipy.integrate import simpson
+    from scipy.integrate import trapezoid
 
     _check_symmetric(grasp)
     n_angles = check_int_range("n_angles", n_angles, 4)
     n = grasp.layout.n_fingers
     sector = np.linspace(0.0, math.pi / n, n_angles + 1)
     rad = basin_radii(grasp, sector, n_bisect=n_bisect)
-    area = 2.0 * n * float(simpson(0.5 * rad * rad, x=sector))
+    area = 2.0 * n * float(trapezoid(0.5 * rad * rad, x=sector))
     # Unfold the sector: mirror, then rotate by 2 pi / N.
     half = np.concatenate([sector, 2.0 * math.pi / n - sector[-2::-1]])
     half_r = np.concatenate([rad, rad[-2::-1]])
@@ -393,7 +407,7 @@ def rim_saddles(
     return pts[on_rim], energies[on_rim] - cap.u0
 
 
-def basin(grasp: SphereGrasp, *, n_angles: int = 24, n_bisect: int = 20) -> Basin:
+def basin(grasp: SphereGrasp, *, n_angles: int = 48, n_bisect: int = 20) -> Basin:
     """Basin of attraction of the centred pose, its area and its lowest barrier.
 
     Parameters

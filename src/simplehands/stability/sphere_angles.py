@@ -14,6 +14,7 @@ line finger (rho = 0) to the simulated cylinders.
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
@@ -151,6 +152,7 @@ def local_angle_terms(a: _Arr, b: _Arr, z: _Arr, rho: _Arr) -> tuple[_Arr, ...]:
     return theta, th_a, th_b, th_aa, th_ab, th_bb
 
 
+@functools.lru_cache(maxsize=64)
 def finger_jacobians(layout: FingerLayout) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Rows d a_i / d(x, y) and d b_i / d(x, y), each (N, 2), of every finger.
 
@@ -158,7 +160,11 @@ def finger_jacobians(layout: FingerLayout) -> tuple[NDArray[np.float64], NDArray
     """
     cos = -layout.pivots[:, 0] / layout.palm_radius
     sin = -layout.pivots[:, 1] / layout.palm_radius
-    return np.stack([cos, sin], axis=-1), np.stack([sin, -cos], axis=-1)
+    ja, jb = np.stack([cos, sin], axis=-1), np.stack([sin, -cos], axis=-1)
+    # Cached per layout (frozen, hashable): callers must not modify them.
+    ja.setflags(write=False)
+    jb.setflags(write=False)
+    return ja, jb
 
 
 def center_contact_angle(radius: float, palm_radius: float, finger_radius: float = 0.0) -> float:
