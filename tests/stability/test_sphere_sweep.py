@@ -117,6 +117,17 @@ def test_small_offsets_move_the_crossover_down() -> None:
     assert center_eigenvalues(SphereGrasp.small_offsets(large, math.pi / 10))[0] > 0.0
 
 
+@pytest.mark.parametrize("delta", [1e-6, math.pi / 10000])
+def test_tiny_deflection_crossover_asymptote(delta: float) -> None:
+    # For small r (R = 1): theta_a ~ 2r, theta_bb ~ 1/r and theta_aa ~ -4r, so
+    # lambda ~ N/2 (4 r^2 - delta / r) vanishes at r = (delta / 4)^(1/3); the
+    # neglected terms are O(r^2) relative.
+    rc = crossover_ratio(offset_delta=delta)
+    assert rc is not None
+    predicted = (delta / 4) ** (1 / 3)
+    assert rc == pytest.approx(predicted, rel=3 * predicted**2)
+
+
 def test_sweep_matches_center_eigenvalues_and_sign_change() -> None:
     sweep = sphere_sweep()
     assert sweep.crossover_ratio is not None
