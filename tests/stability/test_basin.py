@@ -82,7 +82,7 @@ def test_every_point_inside_descends_to_the_centre(large: SphereGrasp, large_bas
     phi = rng.uniform(0.0, 2 * math.pi, 300)
     rim = np.interp(phi, large_basin.phi, large_basin.radius)
     inside = (rng.uniform(0.0, 0.97, 300) * rim)[:, None] * np.stack([np.cos(phi), np.sin(phi)], -1)
-    status, final = descend(large, inside)
+    status, _ = descend(large, inside)
     assert np.all(status == CAPTURED)
     # ... and points just past the rim (where it is not the domain's edge) do not.
     outside = (1.03 * rim)[:, None] * np.stack([np.cos(phi), np.sin(phi)], -1)
