@@ -17,6 +17,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 import math  # noqa: E402
 import platform  # noqa: E402
 import time  # noqa: E402
+from collections.abc import Callable  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -77,6 +78,19 @@ def loop_hessian(x: float, y: float, r: float) -> tuple[float, float, float]:
     return hxx, hxy, hyy
 
 
+REPEAT = 3
+
+
+def best(fn: Callable[[], object]) -> float:
+    """Shortest wall time of ``REPEAT`` calls, s."""
+    times = []
+    for _ in range(REPEAT):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
 def rate(n: int, seconds: float) -> float:
     return n / seconds
 
@@ -90,20 +104,17 @@ def main() -> None:
     xy = np.stack([rho * np.cos(phi), rho * np.sin(phi)], -1)
 
     potential(grasp, xy[:1000])  # warm up
-    t0 = time.perf_counter()
+    # Best of REPEAT runs: the machine is shared, and the minimum is the least noisy.
+    t_pot = best(lambda: potential(grasp, xy))
+    t_hess = best(lambda: potential_derivatives(grasp, xy))
     u = potential(grasp, xy)
-    t_pot = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    _, _, hess = potential_derivatives(grasp, xy)
-    t_hess = time.perf_counter() - t0
+    hess = potential_derivatives(grasp, xy)[2]
 
     sub = xy[:N_LOOP].tolist()
-    t0 = time.perf_counter()
+    t_pot_loop = best(lambda: [loop_potential(x, y, RATIO) for x, y in sub])
+    t_hess_loop = best(lambda: [loop_hessian(x, y, RATIO) for x, y in sub])
     u_loop = [loop_potential(x, y, RATIO) for x, y in sub]
-    t_pot_loop = time.perf_counter() - t0
-    t0 = time.perf_counter()
     h_loop = [loop_hessian(x, y, RATIO) for x, y in sub]
-    t_hess_loop = time.perf_counter() - t0
 
     # The two implementations must agree before their speeds mean anything.
     np.testing.assert_allclose(u[:N_LOOP], u_loop, rtol=1e-12, atol=1e-12)
@@ -114,7 +125,9 @@ def main() -> None:
     print(
         f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
     )
-    print(f"threads pinned to 1; batch {N_BATCH:,} positions, loop subsample {N_LOOP:,}")
+    print(
+        f"threads pinned to 1; best of {REPEAT}; batch {N_BATCH:,} positions, loop subsample {N_LOOP:,}"
+    )
     print(f"{'quantity':<12}{'batch /s':>14}{'loop /s':>14}{'speed-up':>10}")
     for name, tb, nl, tl in (
         ("potential", t_pot, N_LOOP, t_pot_loop),
