@@ -125,9 +125,7 @@ def main() -> None:
     print(
         f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
     )
-    print(
-        f"threads pinned to 1; best of {REPEAT}; batch {N_BATCH:,} positions, loop subsample {N_LOOP:,}"
-    )
+    print(f"threads pinned to 1; best of {REPEAT}; batch {N_BATCH:,}, loop {N_LOOP:,} positions")
     print(f"{'quantity':<12}{'batch /s':>14}{'loop /s':>14}{'speed-up':>10}")
     for name, tb, nl, tl in (
         ("potential", t_pot, N_LOOP, t_pot_loop),
