@@ -51,26 +51,29 @@ def test_third_derivatives_match_differences_of_the_hessian(crossover_grasp: Sph
 
 
 def test_third_derivatives_match_sympy(crossover_grasp: SphereGrasp) -> None:
-    # An independent derivation: the paper's formula typed in again and differentiated
-    # symbolically (no derivative formula of the library is used).
+    # An independent derivation: the paper's formula typed in again for finger 0
+    # (pivot on +x: a = 1 - x, b = y) and differentiated symbolically. Every finger
+    # sees the centred sphere alike, so U's third-derivative tensor is the sum of
+    # finger 0's tensor rotated by each finger's azimuth.
     x, y = sp.symbols("x y", real=True)
     r = sp.Float(crossover_grasp.radius, 30)
-    u = 0
-    for phi in (0, 2 * sp.pi / 3, 4 * sp.pi / 3):
-        a = 1 - (x * sp.cos(phi) + y * sp.sin(phi))
-        b = -x * sp.sin(phi) + y * sp.cos(phi)
-        theta = sp.pi / 2 - sp.atan(r / a) - sp.atan(sp.sqrt(r**2 - b**2) / sp.sqrt(a**2 + b**2))
-        u += (sp.pi / 2 - theta) ** 2 / 2
-    t = third_derivatives(crossover_grasp)
-    # Differentiate in y first and set y = 0 before the x derivatives: same values,
-    # much smaller expressions.
-    u_y = [u.subs(y, 0)]
-    for _ in range(3):
-        u_y.append(sp.diff(u, y, len(u_y)).subs(y, 0))
-    for (i, j, k), n_y in {(0, 0, 0): 0, (0, 0, 1): 1, (0, 1, 1): 2, (1, 1, 1): 3}.items():
-        expr = sp.diff(u_y[n_y], x, 3 - n_y) if n_y < 3 else u_y[3]
+    a, b = 1 - x, y
+    theta = sp.pi / 2 - sp.atan(r / a) - sp.atan(sp.sqrt(r**2 - b**2) / sp.sqrt(a**2 + b**2))
+    f = (sp.pi / 2 - theta) ** 2 / 2
+    t0 = np.zeros((2, 2, 2))
+    for n_y in range(4):
+        # y-derivatives first, then y = 0: far smaller expressions.
+        expr = sp.diff(sp.diff(f, y, n_y).subs(y, 0), x, 3 - n_y)
         value = float(expr.subs(x, 0).evalf(20))
-        assert t[i, j, k] == pytest.approx(value, abs=EXACT)
+        idx = [0] * (3 - n_y) + [1] * n_y
+        for perm in {(idx[0], idx[1], idx[2]), (idx[1], idx[2], idx[0]), (idx[2], idx[0], idx[1])}:
+            t0[perm] = value
+    expected = np.zeros((2, 2, 2))
+    for phi in (0.0, 2 * math.pi / 3, 4 * math.pi / 3):
+        # Finger i's coordinates are finger 0's rotated by -phi: x0 = Q x, Q = R(-phi).
+        q = np.array([[math.cos(phi), math.sin(phi)], [-math.sin(phi), math.cos(phi)]])
+        expected += np.einsum("abc,ai,bj,ck->ijk", t0, q, q, q)
+    np.testing.assert_allclose(third_derivatives(crossover_grasp), expected, atol=EXACT)
 
 
 def test_cubic_term_is_three_fold_symmetric(crossover_grasp: SphereGrasp) -> None:

@@ -86,7 +86,7 @@ def finger_angle_derivatives(
         theta_bb = (C T - b^2 (C - T)) / (C T)^(3/2),
 
     mapped to the palm frame by the constant Jacobian d(a, b)/d(x, y) of each finger
-    (derivation in ``docs/derivations.md``).
+    (derivation in ``docs/derivations/sphere.md``).
 
     Parameters
     ----------
