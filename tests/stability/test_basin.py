@@ -19,12 +19,12 @@ from simplehands.stability.basin import (
     capture_region,
     classify_grid,
     descend,
-    in_domain,
 )
 from simplehands.stability.saddles import GRADIENT_TOL, saddle_points
 from simplehands.stability.sphere import (
     SphereGrasp,
     crossover_ratio,
+    in_domain,
     potential,
     potential_derivatives,
 )

@@ -31,7 +31,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from simplehands.errors import ParameterError, check_int_range
-from simplehands.stability.sphere import SphereGrasp, potential, potential_derivatives
+from simplehands.stability.saddles import saddle_points
+from simplehands.stability.sphere import (
+    SphereGrasp,
+    in_domain,
+    potential,
+    potential_derivatives,
+)
 
 #: Descent outcomes.
 CAPTURED, ESCAPED, STALLED = 1, -1, 0
@@ -44,25 +50,6 @@ ARMIJO = 1e-4
 #: A centre with smallest stiffness eigenvalue below this (k per R^2) is not
 #: certified stable (the crossover has eigenvalue ~1e-16, a round-off zero).
 STABLE_TOL = 1e-9
-
-
-def in_domain(grasp: SphereGrasp, xy: ArrayLike) -> NDArray[np.bool_]:
-    """Whether every finger can touch the sphere at ``xy`` (the set D above).
-
-    Parameters
-    ----------
-    xy : (..., 2) float
-        Sphere centres.
-
-    Returns
-    -------
-    inside : (...) bool
-    """
-    xy = np.asarray(xy, dtype=np.float64)
-    _, lateral = grasp.layout.finger_coordinates(xy)
-    rho = grasp.radius + grasp.finger_radius
-    inside_palm = np.hypot(xy[..., 0], xy[..., 1]) < grasp.layout.palm_radius
-    return np.asarray(np.all(np.abs(lateral) < rho, axis=-1) & inside_palm)
 
 
 @dataclass(frozen=True, slots=True)
@@ -367,6 +354,10 @@ class Basin:
     phi: NDArray[np.float64]
     radius: NDArray[np.float64]
 
+    def __post_init__(self) -> None:
+        for arr in (self.saddles, self.saddle_energies, self.phi, self.radius):
+            arr.setflags(write=False)
+
     def to_dict(self) -> dict[str, object]:
         """JSON-able summary (the CLI's keys)."""
         return {
@@ -391,8 +382,6 @@ def rim_saddles(
     the centre: kicked off the saddle either way along the Hessian's negative
     eigenvector, one side is captured.
     """
-    from simplehands.stability.saddles import saddle_points
-
     cap = capture if capture is not None else capture_region(grasp)
     pts, energies, hess = saddle_points(grasp)
     if cap is None or pts.shape[0] == 0:

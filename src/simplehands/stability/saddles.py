@@ -13,20 +13,13 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from simplehands.stability.sphere import SphereGrasp, potential_derivatives
+from simplehands.stability.sphere import SphereGrasp, in_domain, potential_derivatives
 
 #: Gradient norm (k per R) below which a Newton iterate counts as a critical point;
 #: a few hundred ulps of the largest gradients met in the domain.
 GRADIENT_TOL = 1e-11
 #: Two critical points closer than this (units of R) are the same point.
 MERGE_TOL = 1e-7
-
-
-def _domain_mask(grasp: SphereGrasp, xy: NDArray[np.float64]) -> NDArray[np.bool_]:
-    # Local import: basin imports this module.
-    from simplehands.stability.basin import in_domain
-
-    return in_domain(grasp, xy)
 
 
 def critical_points(
@@ -60,7 +53,7 @@ def critical_points(
     s = np.linspace(0.0, 1.0, n_radii + 1)[1:] * r
     phi = np.linspace(0.0, 2.0 * math.pi, n_angles, endpoint=False)
     x = (s[:, None, None] * np.stack([np.cos(phi), np.sin(phi)], -1)[None]).reshape(-1, 2)
-    x = np.vstack([np.zeros((1, 2)), x[_domain_mask(grasp, x)]])
+    x = np.vstack([np.zeros((1, 2)), x[in_domain(grasp, x)]])
     alive = np.ones(x.shape[0], dtype=bool)
     cap = 0.1 * r  # damped Newton: no step longer than this
     for _ in range(max_iter):
@@ -78,7 +71,7 @@ def critical_points(
         dx = np.where((length > cap)[:, None], dx * (cap / np.maximum(length, 1e-300))[:, None], dx)
         good = alive & np.all(np.isfinite(dx), axis=-1)
         x = np.where(good[:, None], x - dx, x)
-        alive = good & _domain_mask(grasp, x)
+        alive = good & in_domain(grasp, x)
     u, g, h = potential_derivatives(grasp, x)
     gn = np.hypot(g[:, 0], g[:, 1])
     ok = alive & (gn < GRADIENT_TOL)

@@ -120,6 +120,29 @@ def _deflections(grasp: SphereGrasp, theta: NDArray[np.float64]) -> NDArray[np.f
     return np.where(np.isnan(theta) | (d < 0.0), 0.0, d)
 
 
+def in_domain(grasp: SphereGrasp, xy: ArrayLike) -> NDArray[np.bool_]:
+    """Whether every finger can touch the sphere at ``xy``.
+
+    The domain D = {|lateral_i| < r + rho for every finger, |(x, y)| < R} of the
+    all-fingers potential: beyond its edge a finger's plane misses the sphere and
+    that finger falls to its offset (see :mod:`simplehands.stability.basin`).
+
+    Parameters
+    ----------
+    xy : (..., 2) float
+        Sphere centres.
+
+    Returns
+    -------
+    inside : (...) bool
+    """
+    xy = np.asarray(xy, dtype=np.float64)
+    _, lateral = grasp.layout.finger_coordinates(xy)
+    rho = grasp.radius + grasp.finger_radius
+    inside_palm = np.hypot(xy[..., 0], xy[..., 1]) < grasp.layout.palm_radius
+    return np.asarray(np.all(np.abs(lateral) < rho, axis=-1) & inside_palm)
+
+
 def potential(grasp: SphereGrasp, xy: ArrayLike) -> NDArray[np.float64]:
     """Spring potential U at sphere positions.
 

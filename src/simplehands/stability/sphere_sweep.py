@@ -109,6 +109,10 @@ class SphereSweep:
     n_fingers: int
     offset_delta: float | None
 
+    def __post_init__(self) -> None:
+        self.ratios.setflags(write=False)
+        self.eigenvalues.setflags(write=False)
+
     def to_dict(self) -> dict[str, object]:
         """JSON-able dict with the CLI's keys."""
         return {
