@@ -186,3 +186,14 @@ def test_grid_area_converges_to_the_polar_area(large: SphereGrasp, large_basin) 
     for e, n in zip(errors, ns, strict=True):
         assert e < 6.0 * (2.0 / (n - 1)) / 2
     assert errors[-1] < 2e-3
+
+
+def test_rim_converges_at_second_order_in_the_step(large: SphereGrasp) -> None:
+    # Heun-corrected descent: halving the step should cut the area change about
+    # fourfold (plain steepest descent only halves it).
+    areas = [
+        basin_area_polar(large, n_angles=6, step_fraction=h)[0] for h in (4e-2, 2e-2, 1e-2)
+    ]
+    d1, d2 = abs(areas[1] - areas[0]), abs(areas[2] - areas[1])
+    assert d2 < d1 / 2.5
+    assert d2 < 5e-4

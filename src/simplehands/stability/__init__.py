@@ -1,10 +1,12 @@
 """Analytic quasi-static models of the simple hand (the paper's Sec. 2).
 
 Pure, vectorized math: specs and arrays in, arrays or frozen results out. No I/O,
-no MuJoCo.
+no MuJoCo. Functions named like their module (``basin.basin``,
+``sphere_sweep.sphere_sweep``) are not re-exported here, so that
+``import simplehands.stability.basin`` keeps naming the module.
 """
 
-from simplehands.stability.basin import Basin, basin
+from simplehands.stability.basin import Basin
 from simplehands.stability.cubic import CubicTerm, cubic_term
 from simplehands.stability.layout import FingerLayout
 from simplehands.stability.sphere import (
@@ -18,7 +20,7 @@ from simplehands.stability.sphere_angles import (
     finger_angle_derivatives,
     finger_angles,
 )
-from simplehands.stability.sphere_sweep import SphereSweep, center_hessians, sphere_sweep
+from simplehands.stability.sphere_sweep import SphereSweep, center_hessians
 
 __all__ = [
     "Basin",
@@ -26,7 +28,6 @@ __all__ = [
     "FingerLayout",
     "SphereGrasp",
     "SphereSweep",
-    "basin",
     "center_contact_angle",
     "center_eigenvalues",
     "center_hessians",
@@ -35,5 +36,4 @@ __all__ = [
     "finger_angle_derivatives",
     "finger_angles",
     "potential_derivatives",
-    "sphere_sweep",
 ]

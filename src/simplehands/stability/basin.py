@@ -43,8 +43,9 @@ from simplehands.stability.sphere import (
 CAPTURED, ESCAPED, STALLED = 1, -1, 0
 
 #: Largest descent step, as a fraction of the sphere radius: small enough that a
-#: step cannot jump over the narrow valleys and ridges of the monkey saddle.
-STEP_FRACTION = 5e-3
+#: step cannot jump over the narrow valleys and ridges of the monkey saddle. With
+#: Heun's corrector the basin area moves by ~6e-5 R^2 (r = R) when it is halved.
+STEP_FRACTION = 1e-2
 #: Armijo sufficient-decrease constant of the backtracking line search.
 ARMIJO = 1e-4
 #: A centre with smallest stiffness eigenvalue below this (k per R^2) is not
@@ -109,6 +110,7 @@ def descend(
     capture: CaptureRegion | None = None,
     max_steps: int = 4000,
     step_fraction: float = STEP_FRACTION,
+    heun: bool = True,
 ) -> tuple[NDArray[np.int8], NDArray[np.float64]]:
     """Quasi-static descent of many sphere positions at once.
 
@@ -128,6 +130,9 @@ def descend(
         another equilibrium).
     step_fraction : float
         Largest step over the sphere radius.
+    heun : bool
+        Correct each step with Heun's method (default); ``False`` gives plain
+        steepest descent, whose paths are only first-order accurate.
 
     Returns
     -------
@@ -160,6 +165,13 @@ def descend(
         step_t = np.minimum(t[idx], h_max / np.maximum(gn, 1e-300))
         trial = xi - step_t[:, None] * g
         out = ~in_domain(grasp, trial)
+        if heun:
+            # Heun's corrector (trapezoidal slope): second-order accurate paths, so
+            # the rim found by the descent moves as O(h^2) with the step, not O(h).
+            with np.errstate(invalid="ignore"):
+                g1 = potential_derivatives(grasp, np.where(out[:, None], xi, trial))[1]
+            trial = np.where(out[:, None], trial, xi - 0.5 * step_t[:, None] * (g + g1))
+            out = ~in_domain(grasp, trial)
         u_trial = potential(grasp, trial)
         ok = ~out & (u_trial <= u - ARMIJO * step_t * gn * gn)
         # A full-length step that leaves D goes the way the flow does: the sphere
@@ -195,6 +207,7 @@ def basin_radii(
     *,
     capture: CaptureRegion | None = None,
     n_bisect: int = 20,
+    step_fraction: float = STEP_FRACTION,
 ) -> NDArray[np.float64]:
     """Extent of the centre's basin along rays, by bisection on descent outcomes.
 
@@ -220,7 +233,7 @@ def basin_radii(
     edge = _ray_edge(grasp, phi) * (1.0 - 1e-12)
     direction = np.stack([np.cos(phi), np.sin(phi)], -1)
     # Points at the edge itself may be captured (rays toward a finger's pivot).
-    status, _ = descend(grasp, edge[:, None] * direction, capture=cap)
+    status, _ = descend(grasp, edge[:, None] * direction, capture=cap, step_fraction=step_fraction)
     todo = status != CAPTURED
     lo = np.where(todo, 0.0, edge)
     hi = edge.copy()
@@ -231,7 +244,7 @@ def basin_radii(
     for _ in range(math.ceil(n_bisect / math.log2(_SPLIT))):
         frac = lo[todo, None] + (hi - lo)[todo, None] * (k / _SPLIT)[None, :]  # (m, SPLIT-1)
         pts = frac[..., None] * direction[todo][:, None, :]
-        st, _ = descend(grasp, pts.reshape(-1, 2), capture=cap)
+        st, _ = descend(grasp, pts.reshape(-1, 2), capture=cap, step_fraction=step_fraction)
         captured = (st == CAPTURED).reshape(frac.shape)
         # The first start not captured along the ray bounds the rim from above.
         first_out = np.where(captured.all(axis=1), _SPLIT - 1, np.argmin(captured, axis=1))
@@ -261,7 +274,11 @@ def _check_symmetric(grasp: SphereGrasp) -> None:
 
 
 def basin_area_polar(
-    grasp: SphereGrasp, *, n_angles: int = 48, n_bisect: int = 20
+    grasp: SphereGrasp,
+    *,
+    n_angles: int = 48,
+    n_bisect: int = 20,
+    step_fraction: float = STEP_FRACTION,
 ) -> tuple[float, NDArray[np.float64], NDArray[np.float64]]:
     """Basin area from its radius along rays of one symmetry sector.
 
@@ -285,7 +302,7 @@ def basin_area_polar(
     n_angles = check_int_range("n_angles", n_angles, 4)
     n = grasp.layout.n_fingers
     sector = np.linspace(0.0, math.pi / n, n_angles + 1)
-    rad = basin_radii(grasp, sector, n_bisect=n_bisect)
+    rad = basin_radii(grasp, sector, n_bisect=n_bisect, step_fraction=step_fraction)
     area = 2.0 * n * float(trapezoid(0.5 * rad * rad, x=sector))
     # Unfold the sector: mirror, then rotate by 2 pi / N.
     half = np.concatenate([sector, 2.0 * math.pi / n - sector[-2::-1]])
