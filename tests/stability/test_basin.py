@@ -191,9 +191,7 @@ def test_grid_area_converges_to_the_polar_area(large: SphereGrasp, large_basin) 
 def test_rim_converges_at_second_order_in_the_step(large: SphereGrasp) -> None:
     # Heun-corrected descent: halving the step should cut the area change about
     # fourfold (plain steepest descent only halves it).
-    areas = [
-        basin_area_polar(large, n_angles=6, step_fraction=h)[0] for h in (4e-2, 2e-2, 1e-2)
-    ]
+    areas = [basin_area_polar(large, n_angles=6, step_fraction=h)[0] for h in (4e-2, 2e-2, 1e-2)]
     d1, d2 = abs(areas[1] - areas[0]), abs(areas[2] - areas[1])
     assert d2 < d1 / 2.5
     assert d2 < 5e-4
