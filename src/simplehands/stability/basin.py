@@ -14,9 +14,10 @@ of the sphere (small offsets); the potential is then piecewise C^1 and the flow 
 
 The basin of the centre is the set of starts whose flow ends at the centre. Its area
 is found two ways: by classifying a grid of starts, and (more accurately) by
-bisection along rays, using the potential's D3 symmetry (rotation by 2 pi/3 and
-reflection in the x axis, for three equally spaced fingers) and the basin being star
-shaped about the centre (checked against the grid in the tests). The rim's lowest
+multisection along rays, using the potential's dihedral symmetry D_N (rotation by
+2 pi/N and reflection in the x axis, for N equally spaced fingers with equal offsets)
+and the basin being star shaped about the centre (checked against the grid in the
+tests). Derivations and convergence: ``docs/derivations/sphere.md``. The rim's lowest
 barrier is the energy of the lowest saddle of U on the rim above U(0); saddles are
 zeros of the gradient with an indefinite Hessian, found by Newton's method from many
 starts (:mod:`saddles`).

@@ -15,8 +15,9 @@ from numpy.typing import NDArray
 
 from simplehands.stability.sphere import SphereGrasp, in_domain, potential_derivatives
 
-#: Gradient norm (k per R) below which a Newton iterate counts as a critical point;
-#: a few hundred ulps of the largest gradients met in the domain.
+#: Gradient norm (k per R) below which a Newton iterate counts as a critical point:
+#: converged Newton iterates reach ~1e-16 (round-off), non-converged ones stay far
+#: above; forces here are O(0.01-1).
 GRADIENT_TOL = 1e-11
 #: Two critical points closer than this (units of R) are the same point.
 MERGE_TOL = 1e-7
