@@ -195,3 +195,22 @@ def test_rim_converges_at_second_order_in_the_step(large: SphereGrasp) -> None:
     d1, d2 = abs(areas[1] - areas[0]), abs(areas[2] - areas[1])
     assert d2 < d1 / 2.5
     assert d2 < 5e-4
+
+
+def test_descent_crosses_contact_loss_with_small_offsets() -> None:
+    # Deflection pi/10000: moving 1e-3 R away from finger 0 already lifts it off the
+    # sphere (its spring rests at its offset), so U is piecewise there; the flow must
+    # still bring such starts back to the centre.
+    from simplehands.stability.sphere_angles import finger_angles
+
+    grasp = SphereGrasp.small_offsets(0.2, math.pi / 10000)
+    start = np.array([[-0.01, 0.0], [0.005, 0.008]])
+    theta = finger_angles(start, grasp.radius, grasp.layout)
+    assert np.all(np.any(grasp.offset_array - theta <= 0.0, axis=-1))  # a finger is off
+    status, _ = descend(grasp, start)
+    assert np.all(status == CAPTURED)
+
+
+def test_results_are_read_only(large_basin) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(ValueError, match="read-only"):
+        large_basin.radius[0] = 0.0
