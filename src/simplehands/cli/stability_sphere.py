@@ -87,13 +87,9 @@ def _surface_panel(grasp: Any, title: str, rim: Any = None, saddles: Any = None)
     import numpy as np
 
     from simplehands.plots.sphere import SurfacePanel
-    from simplehands.stability.basin import domain_boundary, domain_extent
-    from simplehands.stability.sphere import potential
+    from simplehands.stability.basin import domain_boundary, domain_extent, potential_surface
 
-    half = domain_extent(grasp)
-    xs = np.linspace(-half, half, 161)
-    xg, yg = np.meshgrid(xs, xs)
-    u = potential(grasp, np.stack([xg, yg], -1)) - potential(grasp, np.zeros(2))
+    xs, u = potential_surface(grasp, domain_extent(grasp), 161)
     return SurfacePanel(
         title=title,
         x=xs,

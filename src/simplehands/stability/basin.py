@@ -446,3 +446,23 @@ def domain_boundary(grasp: SphereGrasp, n: int = 721) -> NDArray[np.float64]:
     phi = np.linspace(0.0, 2.0 * math.pi, n)
     s = _ray_edge(grasp, phi)
     return np.stack([s * np.cos(phi), s * np.sin(phi)], -1)
+
+
+def potential_surface(
+    grasp: SphereGrasp, half_width: float, n: int = 121
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """U - U(0) on a square n x n grid centred on the palm (Figs. 6, 7).
+
+    Returns
+    -------
+    xs : (n,) float, R
+        Grid lines (the same in x and y).
+    u : (n, n) float, k rad^2
+        ``u[j, i]`` at (xs[i], xs[j]); the piecewise potential, including where
+        fewer fingers touch.
+    """
+    n = check_int_range("n", n, 2)
+    xs = np.linspace(-half_width, half_width, n)
+    xg, yg = np.meshgrid(xs, xs)
+    u = potential(grasp, np.stack([xg, yg], -1)) - potential(grasp, np.zeros(2))
+    return xs, np.asarray(u, dtype=np.float64)

@@ -38,12 +38,9 @@ GRID = 121
 def _panel(grasp: Any, result: Any, half: float, title: str) -> Any:
     """Tabulate U - U(0) on a square grid and package it with the basin for plotting."""
     from simplehands.plots.sphere import SurfacePanel
-    from simplehands.stability.basin import domain_boundary
-    from simplehands.stability.sphere import potential
+    from simplehands.stability.basin import domain_boundary, potential_surface
 
-    xs = np.linspace(-half, half, GRID)
-    xg, yg = np.meshgrid(xs, xs)
-    u = potential(grasp, np.stack([xg, yg], -1)) - potential(grasp, np.zeros(2))
+    xs, u = potential_surface(grasp, half, GRID)
     rim = None
     if result.stable:
         rim = np.stack([result.radius * np.cos(result.phi), result.radius * np.sin(result.phi)], -1)
