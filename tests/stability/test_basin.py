@@ -11,15 +11,12 @@ from scipy.optimize import minimize_scalar
 from simplehands.errors import ParameterError
 from simplehands.stability import FingerLayout
 from simplehands.stability.basin import (
-    CAPTURED,
-    ESCAPED,
     basin,
     basin_area_grid,
     basin_area_polar,
-    capture_region,
     classify_grid,
-    descend,
 )
+from simplehands.stability.descent import CAPTURED, ESCAPED, capture_region, descend
 from simplehands.stability.saddles import GRADIENT_TOL, saddle_points
 from simplehands.stability.sphere import (
     SphereGrasp,

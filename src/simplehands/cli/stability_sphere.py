@@ -141,7 +141,7 @@ def sphere(
     check_range("--finger-radius", finger_radius, 0.0, 1.0, high_open=True)
     import numpy as np
 
-    from simplehands.stability.basin import STABLE_TOL
+    from simplehands.stability.descent import STABLE_TOL
     from simplehands.stability.sphere import make_grasp, potential_derivatives
 
     grasp = make_grasp(ratio, offset_delta=delta, n_fingers=fingers, finger_radius=finger_radius)
