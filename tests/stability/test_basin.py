@@ -211,3 +211,30 @@ def test_descent_crosses_contact_loss_with_small_offsets() -> None:
 def test_results_are_read_only(large_basin) -> None:  # type: ignore[no-untyped-def]
     with pytest.raises(ValueError, match="read-only"):
         large_basin.radius[0] = 0.0
+
+
+def test_rim_agrees_with_an_adaptive_ode_solver(large: SphereGrasp, large_basin) -> None:  # type: ignore[no-untyped-def]
+    # A second method: integrate dx/dt = -grad U with scipy's RK45 at tight
+    # tolerance from just inside and just outside the rim found by the descent.
+    from scipy.integrate import solve_ivp
+
+    cap = capture_region(large)
+    assert cap is not None
+
+    def flow(_t: float, x: np.ndarray) -> np.ndarray:
+        return -potential_derivatives(large, x)[1]
+
+    def arrived(_t: float, x: np.ndarray) -> float:
+        return float(np.hypot(*x) - 0.5 * cap.radius)
+
+    def left(_t: float, x: np.ndarray) -> float:
+        return 1.0 if bool(in_domain(large, x)) else -1.0
+
+    arrived.terminal = True  # type: ignore[attr-defined]
+    left.terminal = True  # type: ignore[attr-defined]
+    for phi in (0.3, 0.7, math.pi):
+        rim = float(np.interp(phi, large_basin.phi, large_basin.radius))
+        for factor, expected in ((0.98, True), (1.02, False)):
+            x0 = factor * rim * np.array([math.cos(phi), math.sin(phi)])
+            sol = solve_ivp(flow, (0.0, 200.0), x0, events=(arrived, left), rtol=1e-9, atol=1e-12)
+            assert (sol.t_events[0].size > 0) is expected
