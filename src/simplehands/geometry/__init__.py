@@ -25,7 +25,19 @@ from simplehands.geometry.poses import (
     pose_invert,
     rotation_distance,
 )
-from simplehands.geometry.resting import RestingPose, merge_equivalent, resting_poses
+from simplehands.geometry.resting import (
+    RestingPose,
+    merge_equivalent,
+    resting_poses,
+    sample_resting_poses,
+)
+from simplehands.geometry.section import (
+    RayEntry,
+    edge_normals,
+    enclosing_radius,
+    ray_entry,
+    support,
+)
 from simplehands.geometry.shapes import Shape
 from simplehands.geometry.symmetry import SymmetryGroup, box_symmetry, prism_symmetry
 
@@ -38,6 +50,7 @@ __all__ = [
     "MeshObject",
     "ObjectSpec",
     "Prism",
+    "RayEntry",
     "RestingPose",
     "Shape",
     "Sphere",
@@ -45,6 +58,8 @@ __all__ = [
     "box_symmetry",
     "canonical_pose",
     "canonical_quat",
+    "edge_normals",
+    "enclosing_radius",
     "make_object",
     "make_pose",
     "merge_equivalent",
@@ -54,6 +69,9 @@ __all__ = [
     "pose_error",
     "pose_invert",
     "prism_symmetry",
+    "ray_entry",
     "resting_poses",
     "rotation_distance",
+    "sample_resting_poses",
+    "support",
 ]
