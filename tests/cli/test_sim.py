@@ -69,6 +69,22 @@ def test_palm_scene_three_spring_offsets() -> None:
     assert abs(out["object_poses"][0][0]) < 1e-3
 
 
+def test_hand_file_and_flags_that_override_it(tmp_path: Path) -> None:
+    path = tmp_path / "hand.toml"
+    path.write_text('[hand]\ncoupling = "stall"\nfinger_length = 0.09\n', encoding="utf-8")
+    out = invoke("grasp", "--scene", "palm", "--hand-file", str(path), "--json")
+    assert (out["hand"]["coupling"], out["hand"]["finger_length"]) == ("stall", 0.09)
+    out = invoke(
+        "grasp", "--scene", "palm", "--hand-file", str(path), "--coupling", "four-spring", "--json"
+    )
+    assert (out["hand"]["coupling"], out["hand"]["finger_length"]) == ("four-spring", 0.09)
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[hand]\nfinger_lenght = 0.09\n", encoding="utf-8")
+    proc = run("grasp", "--hand-file", str(bad))
+    assert proc.returncode == 2
+    assert "finger_lenght" in proc.stderr and proc.stderr.count("\n") == 1
+
+
 def test_bin_json() -> None:
     out = invoke("bin", "--objects", "cylinder:3", "--seed", "2", "--json")
     assert out["scene"]["kind"] == "bin"

@@ -18,9 +18,8 @@ def _hand_options(f: Callable[..., Any]) -> Callable[..., Any]:
         click.option(
             "--coupling",
             type=click.Choice(["four-spring", "stall", "three-spring"]),
-            default="four-spring",
-            show_default=True,
-            help="How the fingers are coupled to the actuator (Sec. 2.2).",
+            default=None,
+            help="How the fingers are coupled to the actuator (Sec. 2.2) [default: four-spring].",
         ),
         click.option(
             "--finger-offset",
@@ -28,9 +27,7 @@ def _hand_options(f: Callable[..., Any]) -> Callable[..., Any]:
             default=None,
             help="theta_0 of the finger springs for three-spring, rad [default: pi/2].",
         ),
-        click.option(
-            "--friction", type=float, default=0.0, show_default=True, help="Hand friction."
-        ),
+        click.option("--friction", type=float, default=None, help="Hand friction [default: 0]."),
         click.option(
             "--scene-friction",
             type=float,
@@ -99,10 +96,14 @@ def _hand(kw: dict[str, Any]) -> Any:
         SimpleHandSpec() if kw["hand_file"] is None else SimpleHandSpec.from_toml(kw["hand_file"])
     )
     data = base.to_dict()
-    data["coupling"] = kw["coupling"]
-    data["friction"] = kw["friction"]
-    if kw["finger_offset"] is not None:
-        data["finger_offset"] = kw["finger_offset"]
+    # Flags given on the command line override the hand file; absent ones do not.
+    for flag, field in (
+        ("coupling", "coupling"),
+        ("friction", "friction"),
+        ("finger_offset", "finger_offset"),
+    ):
+        if kw[flag] is not None:
+            data[field] = kw[flag]
     return SimpleHandSpec.from_dict(data)
 
 

@@ -21,6 +21,9 @@ from simplehands._atomic import atomic_path
 from simplehands.errors import SimpleHandsError
 from simplehands.sim.physics import Physics
 
+#: Highest point the camera looks at (m): the hand parks 1 m up during a bin drop.
+LOOK_MAX_Z = 0.25
+
 
 class FrameRecorder:
     """Collect frames of an episode at a fixed simulated frame rate.
@@ -62,8 +65,11 @@ class FrameRecorder:
             # The hand's geoms are in the collision group 3, hidden by default.
             self._option = mujoco.MjvOption()
             self._option.geomgroup[:] = 1
-        # Follow the palm, so the grasp stays in view through the withdraw.
-        self._camera.lookat[:] = physics.palm_pose()[0] + np.array([0.0, 0.0, -0.02])
+        # Follow the palm, so the grasp stays in view through the withdraw, but not up
+        # to where it waits while a bin's objects fall.
+        look = physics.palm_pose()[0] + np.array([0.0, 0.0, -0.02])
+        look[2] = min(look[2], LOOK_MAX_Z)
+        self._camera.lookat[:] = look
         self._renderer.update_scene(data, self._camera, self._option)
         self.frames.append(self._renderer.render().copy())
 
