@@ -6,9 +6,9 @@
 ``shake_bin``
     Shake the bin in a horizontal circle, loosening piles.
 ``sweep_bin``
-    Sweep the bin floor with the open fingers from each wall toward the centre,
-    heaping the objects up under the hand (Fig. 3: "the cylinders were heaped up by a
-    blind sweeping operation prior to the grasp").
+    Sweep the bin floor with the open fingers, heaping the objects up against a wall
+    where the grasp follows (Fig. 3: "the cylinders were heaped up by a blind
+    sweeping operation prior to the grasp").
 """
 
 from __future__ import annotations
@@ -66,8 +66,9 @@ def drop_objects(runner: Runner, *, rng: np.random.Generator, settle_time: float
     _hover_over_pile(runner)
 
 
-def _hover_over_pile(runner: Runner) -> None:
-    """Bring the parked hand down to just above the highest object (set-up only)."""
+def _hover_over_pile(runner: Runner, xy: tuple[float, float] = (0.0, 0.0)) -> None:
+    """Put the hand at ``xy`` just above the highest object (set-up only: it moves
+    through free space above the bin, so teleporting changes no contact)."""
     ph = runner.physics
     top = max(
         (
@@ -77,7 +78,7 @@ def _hover_over_pile(runner: Runner) -> None:
         default=0.0,
     )
     top = max(top, ph.scene.bin_wall_height)
-    ph.teleport_wrist((0.0, 0.0, top + _tip_drop(runner) + 0.01, 0.0))
+    ph.teleport_wrist((xy[0], xy[1], top + _tip_drop(runner) + 0.01, 0.0))
 
 
 def shake_bin(
@@ -104,26 +105,38 @@ def shake_bin(
     _hover_over_pile(runner)
 
 
-def sweep_bin(runner: Runner, *, speed: float = 0.2, clearance: float = 0.005) -> None:
-    """Sweep from each of the four walls to the centre with the open fingertips.
+def sweep_reach(runner: Runner, margin: float = 0.005) -> float:
+    """How far from the bin centre the open hand can go along x and keep every
+    fingertip ``margin`` inside the walls (m; 0 if the hand barely fits)."""
+    hand = runner.physics.hand
+    tip_r = (
+        hand.palm_radius + hand.finger_length * max(math.sin(-hand.open_angle), 0.0)
+    ) + hand.finger_radius
+    return max(runner.physics.scene.bin_half_width - tip_r - margin, 0.0)
 
-    For each direction the hand is lifted clear, placed over the wall side, lowered
-    until its fingertips are ``clearance`` above the floor (or it touches something),
-    pushed to the centre, and lifted again.
+
+def sweep_bin(
+    runner: Runner, *, speed: float = 0.2, clearance: float = 0.005, passes: int = 2
+) -> None:
+    """Heap the objects against the -x wall with the open fingertips (Fig. 3).
+
+    The hand is placed over the +x side (fingertips clear of the walls), lowered
+    until its fingertips are ``clearance`` above the floor (or it touches something;
+    the wrist is compliant), pushed along -x as far as the walls allow, and lifted;
+    ``passes`` times. The grasp that follows is made over the heap, at the end of the
+    sweep.
     """
     ph = runner.physics
-    w = ph.scene.bin_half_width
-    reach = w - ph.hand.palm_radius - ph.hand.finger_radius
+    reach = sweep_reach(runner)
     sweep_z = _tip_drop(runner) + clearance
-    for dx, dy in ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)):
-        _hover_over_pile(runner)
+    for _ in range(passes):
+        _hover_over_pile(runner, (reach, 0.0))
         z_high = ph.wrist_position()[2]
-        ph.teleport_wrist((dx * reach, dy * reach, z_high, 0.0))
         ph.set_wrist_velocity(vz=-speed)
         runner.run_until(lambda: ph.wrist_target()[2] <= sweep_z, 5.0)
-        ph.set_wrist_velocity(vx=-dx * speed, vy=-dy * speed)
-        runner.run_until(lambda: float(np.hypot(*ph.wrist_target()[:2])) <= 0.005, 5.0)
+        ph.set_wrist_velocity(vx=-speed)
+        runner.run_until(lambda: ph.wrist_target()[0] <= -reach, 5.0)
         ph.set_wrist_velocity(vz=speed)
         runner.run_until(lambda: bool(ph.wrist_target()[2] >= z_high), 5.0)  # noqa: B023
         ph.set_wrist_velocity()
-    _hover_over_pile(runner)
+    _hover_over_pile(runner, (-reach, 0.0))
