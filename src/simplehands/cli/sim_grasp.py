@@ -218,7 +218,7 @@ def grasp(scene_kind: str, as_json: bool, **kw: Any) -> None:
     help="Objects in the bin as name:count,... (e.g. cylinder:10,prism345:8).",
 )
 @click.option("--shake", is_flag=True, help="Shake the bin before the grasp.")
-@click.option("--sweep", is_flag=True, help="Sweep the bin floor toward the centre first.")
+@click.option("--sweep", is_flag=True, help="Sweep the objects into a heap first (Fig. 3).")
 @_hand_options
 @_media_options
 @json_option

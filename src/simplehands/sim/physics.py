@@ -285,8 +285,8 @@ class Physics:
         """How many leading entries of :meth:`settle_sample` are angles."""
         return len(self._hand_rot_qpos)
 
-    def divergence(self, penetration_tol: float) -> str:
-        """Why the simulation has diverged ('' if it has not)."""
+    def divergence(self) -> str:
+        """Why the state is broken ('' if it is not): a MuJoCo warning or NaN."""
         d = self._d
         # Cheap tests first: this runs once per control chunk.
         if d.warning.number[self._bad_warnings].any():
@@ -294,11 +294,12 @@ class Physics:
             return f"MuJoCo warning {bad[0].name}"
         if not math.isfinite(d.qvel.sum() + d.qpos.sum()):
             return "non-finite state"
-        if d.ncon:
-            depth = -float(d.contact.dist[: d.ncon].min())
-            if depth > penetration_tol:
-                return f"interpenetration {depth:.4f} m > {penetration_tol:g} m"
         return ""
+
+    def penetration(self) -> float:
+        """Deepest interpenetration of any contact now (m; 0 without contacts)."""
+        d = self._d
+        return max(-float(d.contact.dist[: d.ncon].min()), 0.0) if d.ncon else 0.0
 
     def any_warning(self) -> bool:
         """True if MuJoCo has raised any warning since the reset."""

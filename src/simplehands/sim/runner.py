@@ -14,6 +14,9 @@ from dataclasses import dataclass, field
 
 from simplehands.sim.physics import Physics
 
+#: Chunks in a row with interpenetration past the tolerance that count as divergence.
+PERSIST_CHUNKS = 2
+
 
 class Diverged(Exception):
     """Raised inside an episode when the simulation diverged; becomes a status."""
@@ -29,7 +32,8 @@ class Runner:
     chunk_steps : int
         MuJoCo steps per controller chunk.
     penetration_tol : float, m
-        Interpenetration deeper than this counts as divergence.
+        Interpenetration deeper than this in ``PERSIST_CHUNKS`` chunks in a row counts
+        as divergence.
     recorder : callable, optional
         Called as ``recorder(physics)`` after every chunk.
     trace : list, optional
@@ -38,11 +42,12 @@ class Runner:
     """
 
     physics: Physics
-    chunk_steps: int = 10
+    chunk_steps: int = 20
     penetration_tol: float = 0.01
     recorder: Callable[[Physics], None] | None = None
     trace: list[object] | None = None
     steps: int = field(default=0, init=False)
+    _deep: int = field(default=0, init=False)
 
     @property
     def chunk_time(self) -> float:
@@ -54,9 +59,15 @@ class Runner:
             self.trace.append(self.physics.get_state())
         self.physics.step(self.chunk_steps)
         self.steps += self.chunk_steps
-        why = self.physics.divergence(self.penetration_tol)
+        why = self.physics.divergence()
         if why:
             raise Diverged(why)
+        # Interpenetration must persist over two chunks: a convex-convex contact
+        # (cylinder on cylinder) can report one deep sample that the next step resolves.
+        depth = self.physics.penetration()
+        self._deep = self._deep + 1 if depth > self.penetration_tol else 0
+        if self._deep >= PERSIST_CHUNKS:
+            raise Diverged(f"interpenetration {depth:.4f} m > {self.penetration_tol:g} m")
         if self.recorder is not None:
             self.recorder(self.physics)
 
