@@ -211,6 +211,8 @@ def _settle(runner: Runner, ep: EpisodeSpec, start: float) -> bool:
 
     def done() -> bool:
         nonlocal x0, t0
+        if ph.time + runner.chunk_time < start:
+            return False  # still ramping: no need to sample yet
         x1 = ph.settle_sample()
         dt = max(ph.time - t0, 1e-12)
         step = x1 - x0
