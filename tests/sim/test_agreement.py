@@ -40,8 +40,10 @@ def _palm(hand: SimpleHandSpec, r: float, offset: tuple[float, float] = (0.0, 0.
         # Same squeeze as the four-spring default (0.2 N m a finger): the large-offset
         # springs at the default k_f squeeze three times harder and sink deeper.
         SimpleHandSpec(coupling="three-spring", finger_stiffness=0.15),
+        # The centred contact angle does not depend on the number of fingers.
+        SimpleHandSpec(n_fingers=4),
     ],
-    ids=lambda h: h.coupling,
+    ids=lambda h: f"{h.coupling}-{h.n_fingers}",
 )
 def test_centred_sphere_encoders_equal_the_contact_angle(hand: SimpleHandSpec, r: float) -> None:
     out = _palm(hand, r)

@@ -110,7 +110,10 @@ def hand_mjcf(
            light fingers stable at the 2 ms step. (tuned) -->
       <default class="collision">
         <!-- priority 1: the hand's friction/condim decide every hand-object contact,
-             whatever the objects' own surfaces are. -->
+             whatever the objects' own surfaces are. solref {HAND_SOLREF}: a 4 ms time
+             constant, twice the step, the stiffest MuJoCo recommends; solimp impedance
+             0.99: together ~10 um penetrations, so the settled encoders match the
+             analytic contact angle within 1 mrad. (tuned) -->
         <geom group="3" priority="1" {contact} solref="{HAND_SOLREF}" solimp="{HAND_SOLIMP}"
               rgba="0.75 0.75 0.8 1"/>
       </default>
@@ -126,6 +129,8 @@ def hand_mjcf(
         q = (math.cos(0.5 * phi), 0.0, 0.0, math.sin(0.5 * phi))
         fingers.append(f"""
           <body name="finger_{i}" pos="{_vec(px, py, 0.0)}" quat="{_vec(*q)}" gravcomp="1">
+            <!-- solreflimit 5 ms: the default let the closing torque overshoot the limit
+                 by 0.06 rad; 5 ms holds it within 0.01 rad (FACTS.md). (tuned) -->
             <joint name="finger_{i}" type="hinge" axis="0 -1 0"
                    range="{_vec(s.open_angle, s.close_limit)}" solreflimit="{LIMIT_SOLREF}"/>
             <geom name="finger_{i}" class="collision" type="capsule" size="{_f(s.finger_radius)}"

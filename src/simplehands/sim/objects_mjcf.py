@@ -111,6 +111,8 @@ def object_mjcf(
     geom_xml = "\n      ".join(geoms)
     body = f"""
     <body name="{body_name}" pos="{_vec(pos)}" quat="{_vec(quat)}">
+      <!-- solref/solimp as stiff as the hand's (hands/mjcf.py), so objects neither sink
+           into the palm and table nor into each other. (tuned) -->
       <freejoint name="{body_name}"/>
       <inertial pos="{_vec(obj.com)}" mass="{_f(obj.mass)}" fullinertia="{_vec(full)}"/>
       {geom_xml}
