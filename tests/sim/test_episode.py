@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from simplehands.errors import ParameterError
 from simplehands.geometry import make_object, parse_object_counts
 from simplehands.hands import SimpleHandSpec
 from simplehands.sim import EpisodeSpec, SceneSpec, SettleCriteria, run_grasp
@@ -134,3 +135,15 @@ def test_start_poses_do_not_recompile() -> None:
     ]
     assert compile_model.cache_info().misses == 1
     assert all(o.status == "ok" for o in outs)
+
+
+def test_reaching_to_a_depth_through_contact_still_captures() -> None:
+    """With ``reach_depth`` the hand keeps descending after the first contact; the
+    force-limited wrist stops it on the sphere, and the grasp ends the same."""
+    scene = SceneSpec(kind="table", objects=((make_object("sphere", radius=0.03), 1),))
+    first = run_grasp(SimpleHandSpec(), scene, rng=rng())
+    deep = run_grasp(SimpleHandSpec(), scene, rng=rng(), episode=EpisodeSpec(reach_depth=0.0))
+    assert deep.held.tolist() == [True]
+    np.testing.assert_allclose(deep.encoders, first.encoders, atol=1e-3)
+    with pytest.raises(ParameterError, match="reach_depth"):
+        EpisodeSpec(reach_depth=-0.1)

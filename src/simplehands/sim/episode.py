@@ -50,6 +50,10 @@ class EpisodeSpec:
         How long dropped bin objects fall and settle before the grasp.
     shake, sweep : bool
         Preparatory actions of Sec. 1.1 (bin scene only).
+    reach_depth : float, m, optional
+        Reach down to this palm height (world z) whatever is touched on the way, the
+        force-limited wrist yielding where it is blocked; ``None`` stops at the first
+        contact.
     """
 
     reach_speed: float = 0.2  # (real) a careful approach
@@ -62,6 +66,7 @@ class EpisodeSpec:
     bin_settle_time: float = 1.0  # (tuned) a 10-object drop stops bouncing in < 1 s
     shake: bool = False
     sweep: bool = False
+    reach_depth: float | None = None
 
     def __post_init__(self) -> None:
         for name in ("reach_speed", "lift_height", "lift_speed", "penetration_tol"):
@@ -69,6 +74,10 @@ class EpisodeSpec:
         for name in ("press", "bin_settle_time"):
             object.__setattr__(self, name, check_nonnegative(name, getattr(self, name)))
         object.__setattr__(self, "chunk_steps", check_int_range("chunk_steps", self.chunk_steps, 1))
+        if self.reach_depth is not None:
+            object.__setattr__(
+                self, "reach_depth", check_nonnegative("reach_depth", self.reach_depth)
+            )
 
 
 #: Physics objects by (hand, scene XML): a batch of episodes reuses one model and one
@@ -184,13 +193,19 @@ def run_grasp(
 
 
 def _reach(runner: Runner, ep: EpisodeSpec) -> None:
-    """Lower the palm-down hand until it touches something, then press on."""
+    """Lower the palm-down hand until it touches something (or to ``reach_depth``),
+    then press on with the compliant wrist."""
     ph = runner.physics
     # Never drive the palm below the finger radius over the floor (a missed grasp
     # reaches the floor with the open fingertips long before that).
     limit = ph.hand.finger_radius
-    ph.set_wrist_velocity(vz=-ep.reach_speed)
-    runner.run_until(lambda: ph.hand_in_contact() or ph.wrist_target()[2] <= limit, 10.0)
+    if ep.reach_depth is not None:
+        limit = max(limit, ep.reach_depth)
+        ph.set_wrist_velocity(vz=-ep.reach_speed)
+        runner.run_until(lambda: ph.wrist_target()[2] <= limit, 10.0)
+    else:
+        ph.set_wrist_velocity(vz=-ep.reach_speed)
+        runner.run_until(lambda: ph.hand_in_contact() or ph.wrist_target()[2] <= limit, 10.0)
     ph.set_wrist_velocity()
     target = ph.wrist_target()
     target[2] = max(ph.wrist_position()[2] - ep.press, limit)
