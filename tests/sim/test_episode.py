@@ -147,3 +147,14 @@ def test_reaching_to_a_depth_through_contact_still_captures() -> None:
     np.testing.assert_allclose(deep.encoders, first.encoders, atol=1e-3)
     with pytest.raises(ParameterError, match="reach_depth"):
         EpisodeSpec(reach_depth=-0.1)
+
+
+def test_threads_get_their_own_state_and_the_same_answers() -> None:
+    from concurrent.futures import ThreadPoolExecutor
+
+    hand = SimpleHandSpec()
+    scene = SceneSpec(kind="palm", objects=((make_object("sphere", radius=0.035), 1),))
+    serial = run_grasp(hand, scene, rng=rng())
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        outs = list(pool.map(lambda _: run_grasp(hand, scene, rng=rng()), range(4)))
+    assert all(o.same_physics(serial) for o in outs)

@@ -10,6 +10,7 @@ simulation becomes ``status="diverged"``, never an exception.
 from __future__ import annotations
 
 import math
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -80,41 +81,51 @@ class EpisodeSpec:
             )
 
 
-#: Physics objects by (hand, scene XML): a batch of episodes reuses one model and one
-#: MjData (reset between episodes) instead of rebuilding them.
-_PHYSICS: dict[tuple[SimpleHandSpec, str], Physics] = {}
+#: Physics objects by (hand, scene XML), per thread: a batch of episodes reuses one
+#: model and one MjData (reset between episodes) instead of rebuilding them; each
+#: thread (e.g. of a Dask worker) has its own MjData. Compiled models are shared.
+_LOCAL = threading.local()
 _PHYSICS_MAX = 8
 
 
-_LAYOUTS: dict[int, tuple[SimpleHandSpec, SceneSpec, SceneLayout]] = {}
+def _caches() -> tuple[
+    dict[tuple[SimpleHandSpec, str], Physics],
+    dict[int, tuple[SimpleHandSpec, SceneSpec, SceneLayout]],
+]:
+    if not hasattr(_LOCAL, "physics"):
+        _LOCAL.physics = {}
+        _LOCAL.layouts = {}
+    return _LOCAL.physics, _LOCAL.layouts
 
 
 def _layout(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
     """The scene's MJCF, remembered for the same scene object (a batch's usual case)."""
-    hit = _LAYOUTS.get(id(scene))
+    layouts = _caches()[1]
+    hit = layouts.get(id(scene))
     if hit is not None and hit[1] is scene and hit[0] == hand:
         return hit[2]
     layout = scene_mjcf(hand, scene)
-    if len(_LAYOUTS) >= _PHYSICS_MAX:
-        _LAYOUTS.clear()
-    _LAYOUTS[id(scene)] = (hand, scene, layout)
+    if len(layouts) >= _PHYSICS_MAX:
+        layouts.clear()
+    layouts[id(scene)] = (hand, scene, layout)
     return layout
 
 
 def physics_for(hand: SimpleHandSpec, scene: SceneSpec) -> Physics:
-    """A reset :class:`Physics` for (hand, scene), reused across calls."""
+    """A reset :class:`Physics` for (hand, scene), reused across calls in a thread."""
+    cache = _caches()[0]
     layout = _layout(hand, scene)
     key = (hand, layout.xml)
-    ph = _PHYSICS.pop(key, None)
+    ph = cache.pop(key, None)
     if ph is None:
         ph = Physics(hand, scene, layout)
     else:
-        # Same model; the scene may still differ in what is not compiled (placements).
+        # Same model; the scene may still differ in what is not compiled (start poses).
         ph.scene = scene
         ph.reset()
-    _PHYSICS[key] = ph  # most recently used last
-    while len(_PHYSICS) > _PHYSICS_MAX:
-        del _PHYSICS[next(iter(_PHYSICS))]
+    cache[key] = ph  # most recently used last
+    while len(cache) > _PHYSICS_MAX:
+        del cache[next(iter(cache))]
     return ph
 
 
