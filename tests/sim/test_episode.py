@@ -11,6 +11,7 @@ from simplehands.errors import ParameterError
 from simplehands.geometry import make_object, parse_object_counts
 from simplehands.hands import SimpleHandSpec
 from simplehands.sim import EpisodeSpec, SceneSpec, SettleCriteria, run_grasp
+from simplehands.sim.episode import clear_caches
 from simplehands.sim.physics import compile_model
 from simplehands.sim.scene import PALM_SCENE_HEIGHT
 
@@ -70,7 +71,7 @@ def test_held_counts_in_constructed_cases(n_on_palm: int, expected: list[bool]) 
 def test_same_seed_same_outcome_and_batches_do_not_recompile() -> None:
     hand = SimpleHandSpec()
     scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:3"))
-    compile_model.cache_clear()
+    clear_caches()
     a = run_grasp(hand, scene, rng=rng(7))
     b = run_grasp(hand, scene, rng=rng(7))
     c = run_grasp(hand, scene, rng=rng(8))
@@ -128,7 +129,7 @@ def test_start_poses_do_not_recompile() -> None:
 
     hand = SimpleHandSpec()
     base = SceneSpec(kind="table", objects=((make_object("sphere", radius=0.025), 1),))
-    compile_model.cache_clear()
+    clear_caches()
     outs = [
         run_grasp(hand, dataclasses.replace(base, offset_xy=(dx, 0.0)), rng=rng())
         for dx in (0.0, 0.01)

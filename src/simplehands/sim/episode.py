@@ -21,7 +21,7 @@ import numpy as np
 from simplehands.errors import check_int_range, check_nonnegative, check_positive
 from simplehands.hands.simple_hand import SimpleHandSpec
 from simplehands.sim.outcome import GraspOutcome
-from simplehands.sim.physics import Physics
+from simplehands.sim.physics import Physics, compile_model
 from simplehands.sim.prep import drop_objects, shake_bin, sweep_bin
 from simplehands.sim.runner import Diverged, Runner
 from simplehands.sim.scene import SceneLayout, SceneSpec, scene_mjcf
@@ -96,6 +96,14 @@ def _caches() -> tuple[
         _LOCAL.physics = {}
         _LOCAL.layouts = {}
     return _LOCAL.physics, _LOCAL.layouts
+
+
+def clear_caches() -> None:
+    """Forget this thread's physics and every compiled model (tests, memory)."""
+    physics, layouts = _caches()
+    physics.clear()
+    layouts.clear()
+    compile_model.cache_clear()
 
 
 def _layout(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
