@@ -1,0 +1,142 @@
+"""Setting up the bin, and the paper's preparatory actions (Sec. 1.1, Fig. 3).
+
+``drop_objects``
+    Scatter the bin's objects at random, non-overlapping poses above the bin floor
+    (seeded) and let them fall and settle while the hand waits above.
+``shake_bin``
+    Shake the bin in a horizontal circle, loosening piles.
+``sweep_bin``
+    Sweep the bin floor with the open fingers, heaping the objects up against a wall
+    where the grasp follows (Fig. 3: "the cylinders were heaped up by a blind
+    sweeping operation prior to the grasp").
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from simplehands.sim.physics import random_quaternion
+from simplehands.sim.runner import Runner
+
+#: Gap kept between bounding spheres of dropped objects (m).
+DROP_GAP = 0.005
+#: Where the palm waits while objects fall (m above the bin floor).
+PARK_HEIGHT = 1.0
+
+
+def _tip_drop(runner: Runner) -> float:
+    hand = runner.physics.hand
+    return hand.finger_length * max(math.cos(hand.open_angle), 0.0) + hand.finger_radius
+
+
+def drop_objects(runner: Runner, *, rng: np.random.Generator, settle_time: float) -> None:
+    """Drop every object into the bin at a random pose and let them settle.
+
+    Positions are drawn uniformly over the bin (kept a bounding radius from the
+    walls), heights in layers so that bounding spheres never overlap; orientations
+    uniformly. The hand is parked high meanwhile and then brought down to just above
+    the pile, so the reach starts close to it.
+    """
+    ph = runner.physics
+    scene = ph.scene
+    w = scene.bin_half_width
+    objs = scene.object_list()
+    ph.teleport_wrist((0.0, 0.0, PARK_HEIGHT, 0.0))
+    placed: list[tuple[np.ndarray, float]] = []
+    if scene.placements is not None:
+        for k, pose in enumerate(scene.placements):
+            ph.set_object_pose(k, pose[:3], pose[3:])
+        objs = ()
+    for k, obj in enumerate(objs):
+        br = float(obj.bounding_radius)
+        half = max(w - br, 0.0)
+        z_floor = br + DROP_GAP
+        for attempt in range(1000):
+            xy = rng.uniform(-half, half, size=2)
+            z = z_floor + (attempt // 50) * (br + DROP_GAP)  # climb a layer every 50 tries
+            p = np.array([xy[0], xy[1], z])
+            if all(np.linalg.norm(p - q) >= br + rq + DROP_GAP for q, rq in placed):
+                break
+        placed.append((p, br))
+        ph.set_object_pose(k, p, random_quaternion(rng))
+    ph.forward()
+    runner.run_for(settle_time)
+    _hover_over_pile(runner)
+
+
+def _hover_over_pile(runner: Runner, xy: tuple[float, float] = (0.0, 0.0)) -> None:
+    """Put the hand at ``xy`` just above the highest object (set-up only: it moves
+    through free space above the bin, so teleporting changes no contact)."""
+    ph = runner.physics
+    top = max(
+        (
+            p[2] + float(o.bounding_radius)
+            for p, o in zip(ph.object_positions(), ph.scene.object_list(), strict=True)
+        ),
+        default=0.0,
+    )
+    top = max(top, ph.scene.bin_wall_height)
+    ph.teleport_wrist((xy[0], xy[1], top + _tip_drop(runner) + 0.01, 0.0))
+
+
+def shake_bin(
+    runner: Runner,
+    *,
+    amplitude: float = 0.01,
+    frequency: float = 3.0,
+    duration: float = 1.0,
+    settle_time: float = 0.5,
+) -> None:
+    """Move the bin in a horizontal circle (radius ``amplitude`` m, ``frequency`` Hz).
+
+    The bin is a mocap body moved once per control chunk; then it returns home and
+    the objects settle for ``settle_time``.
+    """
+    ph = runner.physics
+    t0 = ph.time
+    while ph.time - t0 < duration:
+        phase = 2.0 * math.pi * frequency * (ph.time - t0)
+        ph.set_bin_offset((amplitude * math.sin(phase), amplitude * (1.0 - math.cos(phase))))
+        runner.chunk()
+    ph.set_bin_offset((0.0, 0.0))
+    runner.run_for(settle_time)
+    _hover_over_pile(runner)
+
+
+def sweep_reach(runner: Runner, margin: float = 0.005) -> float:
+    """How far from the bin centre the open hand can go along x and keep every
+    fingertip ``margin`` inside the walls (m; 0 if the hand barely fits)."""
+    hand = runner.physics.hand
+    tip_r = (
+        hand.palm_radius + hand.finger_length * max(math.sin(-hand.open_angle), 0.0)
+    ) + hand.finger_radius
+    return max(runner.physics.scene.bin_half_width - tip_r - margin, 0.0)
+
+
+def sweep_bin(
+    runner: Runner, *, speed: float = 0.2, clearance: float = 0.005, passes: int = 2
+) -> None:
+    """Heap the objects against the -x wall with the open fingertips (Fig. 3).
+
+    The hand is placed over the +x side (fingertips clear of the walls), lowered
+    until its fingertips are ``clearance`` above the floor (or it touches something;
+    the wrist is compliant), pushed along -x as far as the walls allow, and lifted;
+    ``passes`` times. The grasp that follows is made over the heap, at the end of the
+    sweep.
+    """
+    ph = runner.physics
+    reach = sweep_reach(runner)
+    sweep_z = _tip_drop(runner) + clearance
+    for _ in range(passes):
+        _hover_over_pile(runner, (reach, 0.0))
+        z_high = ph.wrist_position()[2]
+        ph.set_wrist_velocity(vz=-speed)
+        runner.run_until(lambda: ph.wrist_target()[2] <= sweep_z, 5.0)
+        ph.set_wrist_velocity(vx=-speed)
+        runner.run_until(lambda: ph.wrist_target()[0] <= -reach, 5.0)
+        ph.set_wrist_velocity(vz=speed)
+        runner.run_until(lambda: bool(ph.wrist_target()[2] >= z_high), 5.0)  # noqa: B023
+        ph.set_wrist_velocity()
+    _hover_over_pile(runner, (-reach, 0.0))
