@@ -7,9 +7,11 @@ import math
 import numpy as np
 import pytest
 
+from simplehands.errors import ParameterError
 from simplehands.geometry import make_object, parse_object_counts
 from simplehands.hands import SimpleHandSpec
 from simplehands.sim import EpisodeSpec, SceneSpec, SettleCriteria, run_grasp
+from simplehands.sim.episode import clear_caches
 from simplehands.sim.physics import compile_model
 from simplehands.sim.scene import PALM_SCENE_HEIGHT
 
@@ -69,7 +71,7 @@ def test_held_counts_in_constructed_cases(n_on_palm: int, expected: list[bool]) 
 def test_same_seed_same_outcome_and_batches_do_not_recompile() -> None:
     hand = SimpleHandSpec()
     scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:3"))
-    compile_model.cache_clear()
+    clear_caches()
     a = run_grasp(hand, scene, rng=rng(7))
     b = run_grasp(hand, scene, rng=rng(7))
     c = run_grasp(hand, scene, rng=rng(8))
@@ -127,10 +129,33 @@ def test_start_poses_do_not_recompile() -> None:
 
     hand = SimpleHandSpec()
     base = SceneSpec(kind="table", objects=((make_object("sphere", radius=0.025), 1),))
-    compile_model.cache_clear()
+    clear_caches()
     outs = [
         run_grasp(hand, dataclasses.replace(base, offset_xy=(dx, 0.0)), rng=rng())
         for dx in (0.0, 0.01)
     ]
     assert compile_model.cache_info().misses == 1
     assert all(o.status == "ok" for o in outs)
+
+
+def test_reaching_to_a_depth_through_contact_still_captures() -> None:
+    """With ``reach_depth`` the hand keeps descending after the first contact; the
+    force-limited wrist stops it on the sphere, and the grasp ends the same."""
+    scene = SceneSpec(kind="table", objects=((make_object("sphere", radius=0.03), 1),))
+    first = run_grasp(SimpleHandSpec(), scene, rng=rng())
+    deep = run_grasp(SimpleHandSpec(), scene, rng=rng(), episode=EpisodeSpec(reach_depth=0.0))
+    assert deep.held.tolist() == [True]
+    np.testing.assert_allclose(deep.encoders, first.encoders, atol=1e-3)
+    with pytest.raises(ParameterError, match="reach_depth"):
+        EpisodeSpec(reach_depth=-0.1)
+
+
+def test_threads_get_their_own_state_and_the_same_answers() -> None:
+    from concurrent.futures import ThreadPoolExecutor
+
+    hand = SimpleHandSpec()
+    scene = SceneSpec(kind="palm", objects=((make_object("sphere", radius=0.035), 1),))
+    serial = run_grasp(hand, scene, rng=rng())
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        outs = list(pool.map(lambda _: run_grasp(hand, scene, rng=rng()), range(4)))
+    assert all(o.same_physics(serial) for o in outs)

@@ -10,6 +10,7 @@ simulation becomes ``status="diverged"``, never an exception.
 from __future__ import annotations
 
 import math
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -20,7 +21,7 @@ import numpy as np
 from simplehands.errors import check_int_range, check_nonnegative, check_positive
 from simplehands.hands.simple_hand import SimpleHandSpec
 from simplehands.sim.outcome import GraspOutcome
-from simplehands.sim.physics import Physics
+from simplehands.sim.physics import Physics, compile_model
 from simplehands.sim.prep import drop_objects, shake_bin, sweep_bin
 from simplehands.sim.runner import Diverged, Runner
 from simplehands.sim.scene import SceneLayout, SceneSpec, scene_mjcf
@@ -50,6 +51,10 @@ class EpisodeSpec:
         How long dropped bin objects fall and settle before the grasp.
     shake, sweep : bool
         Preparatory actions of Sec. 1.1 (bin scene only).
+    reach_depth : float, m, optional
+        Reach down to this palm height (world z) whatever is touched on the way, the
+        force-limited wrist yielding where it is blocked; ``None`` stops at the first
+        contact.
     """
 
     reach_speed: float = 0.2  # (real) a careful approach
@@ -62,6 +67,7 @@ class EpisodeSpec:
     bin_settle_time: float = 1.0  # (tuned) a 10-object drop stops bouncing in < 1 s
     shake: bool = False
     sweep: bool = False
+    reach_depth: float | None = None
 
     def __post_init__(self) -> None:
         for name in ("reach_speed", "lift_height", "lift_speed", "penetration_tol"):
@@ -69,43 +75,65 @@ class EpisodeSpec:
         for name in ("press", "bin_settle_time"):
             object.__setattr__(self, name, check_nonnegative(name, getattr(self, name)))
         object.__setattr__(self, "chunk_steps", check_int_range("chunk_steps", self.chunk_steps, 1))
+        if self.reach_depth is not None:
+            object.__setattr__(
+                self, "reach_depth", check_nonnegative("reach_depth", self.reach_depth)
+            )
 
 
-#: Physics objects by (hand, scene XML): a batch of episodes reuses one model and one
-#: MjData (reset between episodes) instead of rebuilding them.
-_PHYSICS: dict[tuple[SimpleHandSpec, str], Physics] = {}
+#: Physics objects by (hand, scene XML), per thread: a batch of episodes reuses one
+#: model and one MjData (reset between episodes) instead of rebuilding them; each
+#: thread (e.g. of a Dask worker) has its own MjData. Compiled models are shared.
+_LOCAL = threading.local()
 _PHYSICS_MAX = 8
 
 
-_LAYOUTS: dict[int, tuple[SimpleHandSpec, SceneSpec, SceneLayout]] = {}
+def _caches() -> tuple[
+    dict[tuple[SimpleHandSpec, str], Physics],
+    dict[int, tuple[SimpleHandSpec, SceneSpec, SceneLayout]],
+]:
+    if not hasattr(_LOCAL, "physics"):
+        _LOCAL.physics = {}
+        _LOCAL.layouts = {}
+    return _LOCAL.physics, _LOCAL.layouts
+
+
+def clear_caches() -> None:
+    """Forget this thread's physics and every compiled model (tests, memory)."""
+    physics, layouts = _caches()
+    physics.clear()
+    layouts.clear()
+    compile_model.cache_clear()
 
 
 def _layout(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
     """The scene's MJCF, remembered for the same scene object (a batch's usual case)."""
-    hit = _LAYOUTS.get(id(scene))
+    layouts = _caches()[1]
+    hit = layouts.get(id(scene))
     if hit is not None and hit[1] is scene and hit[0] == hand:
         return hit[2]
     layout = scene_mjcf(hand, scene)
-    if len(_LAYOUTS) >= _PHYSICS_MAX:
-        _LAYOUTS.clear()
-    _LAYOUTS[id(scene)] = (hand, scene, layout)
+    if len(layouts) >= _PHYSICS_MAX:
+        layouts.clear()
+    layouts[id(scene)] = (hand, scene, layout)
     return layout
 
 
 def physics_for(hand: SimpleHandSpec, scene: SceneSpec) -> Physics:
-    """A reset :class:`Physics` for (hand, scene), reused across calls."""
+    """A reset :class:`Physics` for (hand, scene), reused across calls in a thread."""
+    cache = _caches()[0]
     layout = _layout(hand, scene)
     key = (hand, layout.xml)
-    ph = _PHYSICS.pop(key, None)
+    ph = cache.pop(key, None)
     if ph is None:
         ph = Physics(hand, scene, layout)
     else:
-        # Same model; the scene may still differ in what is not compiled (placements).
+        # Same model; the scene may still differ in what is not compiled (start poses).
         ph.scene = scene
         ph.reset()
-    _PHYSICS[key] = ph  # most recently used last
-    while len(_PHYSICS) > _PHYSICS_MAX:
-        del _PHYSICS[next(iter(_PHYSICS))]
+    cache[key] = ph  # most recently used last
+    while len(cache) > _PHYSICS_MAX:
+        del cache[next(iter(cache))]
     return ph
 
 
@@ -184,13 +212,19 @@ def run_grasp(
 
 
 def _reach(runner: Runner, ep: EpisodeSpec) -> None:
-    """Lower the palm-down hand until it touches something, then press on."""
+    """Lower the palm-down hand until it touches something (or to ``reach_depth``),
+    then press on with the compliant wrist."""
     ph = runner.physics
     # Never drive the palm below the finger radius over the floor (a missed grasp
     # reaches the floor with the open fingertips long before that).
     limit = ph.hand.finger_radius
-    ph.set_wrist_velocity(vz=-ep.reach_speed)
-    runner.run_until(lambda: ph.hand_in_contact() or ph.wrist_target()[2] <= limit, 10.0)
+    if ep.reach_depth is not None:
+        limit = max(limit, ep.reach_depth)
+        ph.set_wrist_velocity(vz=-ep.reach_speed)
+        runner.run_until(lambda: ph.wrist_target()[2] <= limit, 10.0)
+    else:
+        ph.set_wrist_velocity(vz=-ep.reach_speed)
+        runner.run_until(lambda: ph.hand_in_contact() or ph.wrist_target()[2] <= limit, 10.0)
     ph.set_wrist_velocity()
     target = ph.wrist_target()
     target[2] = max(ph.wrist_position()[2] - ep.press, limit)
@@ -211,6 +245,8 @@ def _settle(runner: Runner, ep: EpisodeSpec, start: float) -> bool:
 
     def done() -> bool:
         nonlocal x0, t0
+        if ph.time + runner.chunk_time < start:
+            return False  # still ramping: no need to sample yet
         x1 = ph.settle_sample()
         dt = max(ph.time - t0, 1e-12)
         step = x1 - x0
