@@ -11,12 +11,12 @@ import os
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import platform  # noqa: E402
-import time  # noqa: E402
+import platform
+import time
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from simplehands.localize.knn import KDTreeClassifier  # noqa: E402
+from simplehands.localize.knn import KDTreeClassifier
 
 
 def brute_force_proba(X: np.ndarray, labels: np.ndarray, Q: np.ndarray, k: int) -> np.ndarray:
@@ -61,11 +61,15 @@ def main() -> None:
     print(f"fit (build KD-tree)          {t_fit * 1e3:9.1f} ms   (target < 10 s)")
     print(f"single query, checked        {t_single_checked * 1e6:9.1f} us   (target < 1 ms)")
     print(f"single query, fast path      {t_single_fast * 1e6:9.1f} us")
-    print(f"single query, brute force    {t_brute_single * 1e6:9.1f} us   "
-          f"ratio {t_brute_single / t_single_fast:6.1f}x")
+    print(
+        f"single query, brute force    {t_brute_single * 1e6:9.1f} us   "
+        f"ratio {t_brute_single / t_single_fast:6.1f}x"
+    )
     print(f"10^4 batch                   {t_batch * 1e3:9.1f} ms   (target < 100 ms)")
-    print(f"10^4 batch, brute force      {t_brute_batch * 1e3:9.1f} ms   "
-          f"ratio {t_brute_batch / t_batch:6.1f}x  (extrapolated from 200)")
+    print(
+        f"10^4 batch, brute force      {t_brute_batch * 1e3:9.1f} ms   "
+        f"ratio {t_brute_batch / t_batch:6.1f}x  (extrapolated from 200)"
+    )
     print(f"agreement with brute force on 200 queries: {agree.mean():.3f}")
 
 

@@ -192,7 +192,10 @@ def run_grasp(
         encoders = np.full(hand.n_fingers, np.nan)
         poses = np.full((n, 7), np.nan)
         held = np.zeros(n, bool)
+        actuator, contact_points = float("nan"), np.zeros((0, 3))
     else:
+        actuator = physics.actuator_angle()
+        contact_points = physics.hand_object_contacts()
         encoders = physics.encoders(rng=rng)
         poses = physics.object_poses_in_hand()
         touch_hand, touch_floor = physics.contacts()
@@ -208,6 +211,8 @@ def run_grasp(
         wall_time=time.perf_counter() - t_wall,
         detail=detail,
         object_names=physics.layout.object_names,
+        actuator=actuator,
+        contacts=contact_points,
     )
 
 

@@ -148,7 +148,7 @@ class KinematicHand:
         mujoco.mj_kinematics(self.model, self.data)
         p_wh, r_wh = self.hand_frame()
         points = []
-        for i in np.nonzero(touching)[0]:
+        for i in (int(k) for k in np.nonzero(touching)[0]):
             best, point = DIST_MAX, None
             for g1 in self._finger_geoms[i]:
                 for g2 in self._obj_geoms:

@@ -40,6 +40,10 @@ class GraspOutcome:
     detail : str
         Why the status is not ``ok`` (empty when it is).
     object_names : tuple of str
+    actuator : float, rad
+        The actuator coordinate (motor shaft) at the end; NaN for ``three-spring``.
+    contacts : (k, 3) float, m
+        Hand-object contact points at the end, in the hand frame.
     """
 
     encoders: NDArray[np.float64]
@@ -51,6 +55,8 @@ class GraspOutcome:
     wall_time: float
     detail: str = ""
     object_names: tuple[str, ...] = field(default=())
+    actuator: float = float("nan")
+    contacts: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 3)))
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "encoders", _readonly(np.asarray(self.encoders, np.float64)))
@@ -60,6 +66,9 @@ class GraspOutcome:
             _readonly(np.asarray(self.object_poses, np.float64).reshape(-1, 7)),
         )
         object.__setattr__(self, "held", _readonly(np.asarray(self.held, bool)))
+        object.__setattr__(
+            self, "contacts", _readonly(np.asarray(self.contacts, np.float64).reshape(-1, 3))
+        )
         if self.status not in STATUSES:
             raise ValueError(f"status {self.status!r} not in {STATUSES}")
 
@@ -81,6 +90,8 @@ class GraspOutcome:
             "sim_time": self.sim_time,
             "wall_time": self.wall_time,
             "object_names": list(self.object_names),
+            "actuator": self.actuator,
+            "contacts": self.contacts.tolist(),
         }
 
     def same_physics(self, other: GraspOutcome) -> bool:

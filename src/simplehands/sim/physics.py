@@ -17,7 +17,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from simplehands.errors import SimpleHandsError
-from simplehands.hands.mjcf import PALM_BODY, WRIST_JOINTS, close_actuators, close_target
+from simplehands.hands.mjcf import (
+    PALM_BODY,
+    SHAFT_JOINT,
+    WRIST_JOINTS,
+    close_actuators,
+    close_target,
+)
 from simplehands.hands.simple_hand import SimpleHandSpec
 from simplehands.sim.scene import SceneLayout, SceneSpec, initial_state, scene_mjcf
 
@@ -258,6 +264,27 @@ class Physics:
         flags = np.zeros((n + 1, 3), bool)
         flags[obj, other] = True
         return flags[:n, 1], flags[:n, 2]
+
+    def actuator_angle(self) -> float:
+        """The actuator coordinate (the motor shaft), rad; NaN for ``three-spring``."""
+        m = self._m
+        if self.hand.coupling == "three-spring":
+            return float("nan")
+        return float(self._d.qpos[m.jnt_qposadr[m.joint(SHAFT_JOINT).id]])
+
+    def hand_object_contacts(self) -> NDArray[np.float64]:
+        """(k, 3) hand-object contact points in the hand frame, m."""
+        d = self._d
+        if d.ncon == 0:
+            return np.zeros((0, 3))
+        geom = d.contact.geom[: d.ncon]
+        n = self.n_objects
+        obj = self._geom_obj[geom] < n
+        hand = self._is_hand_geom[geom]
+        pick = (obj[:, 0] & hand[:, 1]) | (obj[:, 1] & hand[:, 0])
+        p_wh, _ = self.palm_pose()
+        r_wh = np.array(self._d.xmat[self._palm]).reshape(3, 3)
+        return np.asarray((d.contact.pos[: d.ncon][pick] - p_wh) @ r_wh)
 
     def hand_in_contact(self) -> bool:
         """Any hand geom touches anything (objects, table, bin)."""

@@ -76,3 +76,21 @@ def spring_equilibrium(hand: SimpleHandSpec, stops: NDArray[np.float64]) -> Hand
 def gravity_energy(mass: float, height: float) -> float:
     """m g z of the object, J (z of its centre of mass above the palm, m)."""
     return float(mass * GRAVITY * height)
+
+
+def spring_energy_at(hand: SimpleHandSpec, angles: NDArray[np.float64], actuator: float) -> float:
+    """Spring potential (J) of the hand at measured finger angles and actuator coordinate.
+
+    The same potentials as :func:`spring_equilibrium`, evaluated where the simulation
+    ended rather than minimized: ``three-spring`` 1/2 k_f sum (theta - theta_0)^2,
+    ``four-spring`` 1/2 k_f sum (theta - phi)^2 + 1/2 k_m (phi - phi_0)^2, ``stall``
+    1/2 k_f sum (theta - phi)^2 - tau phi.
+    """
+    theta = np.asarray(angles, dtype=np.float64)
+    kf = hand.finger_stiffness
+    if hand.coupling == "three-spring":
+        return 0.5 * kf * float(np.sum((theta - hand.finger_offset) ** 2))
+    fingers = 0.5 * kf * float(np.sum((theta - actuator) ** 2))
+    if hand.coupling == "four-spring":
+        return fingers + 0.5 * hand.motor_stiffness * (actuator - hand.motor_offset) ** 2
+    return fingers - hand.stall_torque * actuator

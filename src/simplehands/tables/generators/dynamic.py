@@ -13,8 +13,11 @@ from typing import Any
 
 import numpy as np
 
+from simplehands.hands.simple_hand import SimpleHandSpec
 from simplehands.sim.episode import EpisodeSpec, run_grasp
+from simplehands.sim.outcome import GraspOutcome
 from simplehands.sim.scene import SceneSpec
+from simplehands.tables.energy import gravity_energy, spring_energy_at
 from simplehands.tables.generators.common import base_row, hand_of, initial_pose, objects_of
 from simplehands.tables.spec import TableSpec
 
@@ -45,18 +48,42 @@ def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict
     poses = outcome.object_poses
     row |= {
         "encoders": [float(v) for v in outcome.encoders],
-        "actuator": None,
+        "actuator": None if math.isnan(outcome.actuator) else float(outcome.actuator),
         "final_poses": [[float(v) for v in p] for p in poses],
         "held": [bool(h) for h in outcome.held],
         "n_held": n_held,
         "final_pose": [float(v) for v in poses[int(np.argmax(outcome.held))]]
         if n_held == 1
         else None,
-        "contacts": [],
+        "contacts": [[float(v) for v in c] for c in outcome.contacts],
         "success": n_held == 1,
-        "energy": None,
+        "energy": _energy(hand, objects, outcome, up=1.0 if spec.scene == "palm" else -1.0),
         "status": outcome.status,
         "steps": int(outcome.steps),
         "sim_time": float(outcome.sim_time),
     }
     return row
+
+
+def _energy(
+    hand: SimpleHandSpec,
+    objects: tuple[tuple[Any, int], ...],
+    outcome: GraspOutcome,
+    *,
+    up: float,
+) -> float | None:
+    """Spring potential at the final state plus gravity of the held objects.
+
+    Heights are measured in the hand frame along the world's up direction, which is
+    +z for the palm-up hand and -z for the palm-down hand reaching into a table or bin.
+
+    The encoders are quantized readings; the potential uses them as the finger angles
+    (a 14-bit step changes it by well under a part in 10^3).
+    """
+    if outcome.status == "diverged" or not np.all(np.isfinite(outcome.encoders)):
+        return None
+    e = spring_energy_at(hand, outcome.encoders, outcome.actuator)
+    masses = [o.mass for o, n in objects for _ in range(n)]
+    for k in np.nonzero(outcome.held)[0]:
+        e += gravity_energy(masses[k], up * float(outcome.object_poses[k, 2]))
+    return float(e)
