@@ -71,6 +71,31 @@ def main() -> None:
         f"ratio {t_brute_batch / t_batch:6.1f}x  (extrapolated from 200)"
     )
     print(f"agreement with brute force on 200 queries: {agree.mean():.3f}")
+    full_localizer(rng)
+
+
+def full_localizer(rng: np.random.Generator) -> None:
+    """The whole Localizer (count + pose class + pose + calibration) on 10^5 grasps."""
+    from simplehands.geometry.catalog import make_object
+    from simplehands.geometry.rotations import quat_from_axis_angle
+    from simplehands.localize.localizer import Localizer, LocalizerSettings
+
+    n = 100_000
+    kinds = rng.integers(0, 8, size=n)  # 0: none held, 1: two held, 2..7: six poses
+    centers = rng.uniform(0.3, 1.4, size=(8, 3))
+    X = centers[kinds] + 0.01 * rng.normal(size=(n, 3))
+    held = np.where(kinds == 0, 0, np.where(kinds == 1, 2, 1))
+    axes = rng.normal(size=(8, 3))
+    quats = np.array([quat_from_axis_angle(a, 1.0) for a in axes])
+    poses = np.concatenate([0.002 * rng.normal(size=(n, 3)), quats[kinds]], axis=1)
+    sym = make_object("prism345").symmetry
+    model = Localizer(LocalizerSettings(use_actuator=False), sym)
+    t_fit = best(lambda: model.fit(X, held, poses), repeat=1)
+    t_one = best(lambda: model.predict(X[:1]), repeat=50)
+    t_batch = best(lambda: model.predict(X[:10_000]), repeat=3)
+    print(f"Localizer fit, 10^5 rows (classes, 5-fold calibration) {t_fit:7.2f} s (target < 10 s)")
+    print(f"Localizer predict, one grasp      {t_one * 1e3:9.2f} ms   (target < 1 ms)")
+    print(f"Localizer predict, 10^4 batch     {t_batch * 1e3:9.1f} ms   (target < 100 ms)")
 
 
 if __name__ == "__main__":

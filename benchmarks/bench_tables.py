@@ -29,22 +29,27 @@ def main() -> None:
     parser.add_argument("--samples", type=int, default=2000)
     args = parser.parse_args()
     print(f"machine: {platform.machine()} cpus={os.cpu_count()}")
-    print(f"{'generator':<22}{'samples':>8}{'in process':>14}{'1 worker':>12}"
-          f"{'2 workers':>12}{'2 / 1':>8}{'bytes/row':>11}")
+    print(
+        f"{'generator':<22}{'samples':>8}{'in process':>14}{'1 worker':>12}"
+        f"{'2 workers':>12}{'2 / 1':>8}{'bytes/row':>11}"
+    )
     for generator, objects, scene, n in (
         ("kinematic", "prism345", "palm", args.samples),
         ("dynamic", "sphere", "palm", args.samples // 4),
     ):
-        spec = TableSpec(objects=objects, scene=scene, generator=generator, samples=n,
-                         chunk_size=50, seed=1)
+        spec = TableSpec(
+            objects=objects, scene=scene, generator=generator, samples=n, chunk_size=50, seed=1
+        )
         with tempfile.TemporaryDirectory() as tmp:
             root = Path(tmp)
             t0 = timed(spec, root / "serial", 0)
             t1 = timed(spec, root / "one", 1)
             t2 = timed(spec, root / "two", 2)
             size = sum(p.stat().st_size for p in (root / "two").glob("*.parquet"))
-        print(f"{generator + ' ' + objects:<22}{n:>8}{n / t0:>11.0f}/s{n / t1:>10.0f}/s"
-              f"{n / t2:>10.0f}/s{t1 / t2:>7.2f}x{size / n:>11.0f}")
+        print(
+            f"{generator + ' ' + objects:<22}{n:>8}{n / t0:>11.0f}/s{n / t1:>10.0f}/s"
+            f"{n / t2:>10.0f}/s{t1 / t2:>7.2f}x{size / n:>11.0f}"
+        )
 
 
 if __name__ == "__main__":

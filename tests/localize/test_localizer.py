@@ -114,3 +114,35 @@ def test_bad_queries() -> None:
         model.predict([0.1, 0.2])
     with pytest.raises(ParameterError, match="NaN"):
         model.predict([0.1, np.nan, 0.3])
+
+
+def test_subsampled_clustering_gives_the_same_classes() -> None:
+    rng = np.random.default_rng(5)
+    _, held, final, _ = synthetic_table(2000, rng=rng)
+    single = held == 1
+    full = find_pose_classes(final[single], BOX.symmetry)
+    sub = find_pose_classes(final[single], BOX.symmetry, max_cluster=300)
+    assert sub.n_classes == full.n_classes == 3
+    # Same partition (labels are numbered by size, which may reorder equal classes).
+    pairs = set(zip(full.labels.tolist(), sub.labels.tolist(), strict=True))
+    assert len(pairs) == 3
+
+
+def test_vectorized_pose_means_equal_the_loop() -> None:
+    from simplehands.localize.poses import canonical_quats, mean_class_poses, mean_pose
+
+    rng = np.random.default_rng(8)
+    _, held, final, truth = synthetic_table(500, rng=rng)
+    single = np.nonzero(held == 1)[0]
+    poses, classes = final[single], truth[single]
+    neighbours = rng.integers(0, single.size, size=(40, 9))
+    predicted = rng.integers(-1, 3, size=40)
+    got = mean_class_poses(
+        poses[:, :3], canonical_quats(poses, BOX.symmetry), classes, neighbours, predicted
+    )
+    for i in range(40):
+        members = neighbours[i][classes[neighbours[i]] == predicted[i]]
+        expected = (
+            mean_pose(poses[members], BOX.symmetry) if predicted[i] >= 0 else np.full(7, np.nan)
+        )
+        np.testing.assert_allclose(got[i], expected, atol=1e-12)

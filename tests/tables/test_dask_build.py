@@ -96,7 +96,7 @@ def test_build_on_an_existing_scheduler(tmp_path: Path) -> None:
     from distributed import LocalCluster
 
     with LocalCluster(
-        n_workers=1, threads_per_worker=1, dashboard_address=None, silence_logs=logging.ERROR
+        n_workers=1, threads_per_worker=1, dashboard_address=":0", silence_logs=logging.ERROR
     ) as cluster:
         report = build_table(
             spec(), tmp_path / "c", scheduler=cluster.scheduler_address, progress=False

@@ -24,6 +24,9 @@ from simplehands.geometry.poses import canonical_quat, pose_error
 from simplehands.geometry.rotations import quat_to_matrix
 from simplehands.geometry.symmetry import SymmetryGroup
 
+#: Most poses DBSCAN clusters directly (see :func:`find_pose_classes`).
+MAX_CLUSTER = 5000
+
 
 @dataclass(frozen=True, slots=True)
 class PoseClasses:
@@ -106,8 +109,14 @@ def find_pose_classes(
     position_tol: float = 0.003,
     angle_tol: float = np.deg2rad(10.0),
     min_size: int = 5,
+    max_cluster: int = MAX_CLUSTER,
 ) -> PoseClasses:
     """Cluster final poses modulo symmetry.
+
+    DBSCAN's memory grows with the neighbours of each point, which in the dense
+    clusters of a large table would be thousands each; beyond ``max_cluster`` poses,
+    an evenly spaced subset (deterministic) is clustered and every other pose joins the
+    class of its nearest clustered pose if that lies within DBSCAN's radius (else -1).
 
     Parameters
     ----------
@@ -132,8 +141,20 @@ def find_pose_classes(
     if poses.shape[0] == 0:
         return PoseClasses(np.zeros(0, np.int64), np.zeros((0, 7)), np.zeros(0, np.int64))
     feats = pose_features(poses, symmetry, position_tol=position_tol, angle_tol=angle_tol)
-    raw = DBSCAN(eps=1.0, min_samples=min_size).fit(feats).labels_
-    raw = _merge_split_classes(raw, poses, feats, symmetry, position_tol, angle_tol)
+    n = poses.shape[0]
+    core = np.unique(np.linspace(0, n - 1, min(n, max_cluster)).astype(np.int64))
+    raw_core = DBSCAN(eps=1.0, min_samples=min_size).fit(feats[core]).labels_
+    raw_core = _merge_split_classes(
+        raw_core, poses[core], feats[core], symmetry, position_tol, angle_tol
+    )
+    if core.size == n:
+        raw = raw_core
+    else:
+        from scipy.spatial import cKDTree
+
+        dist, idx = cKDTree(feats[core]).query(feats, k=1)
+        raw = np.where(dist <= 1.0, raw_core[idx], -1)
+        raw[core] = raw_core
     found = [c for c in np.unique(raw) if c >= 0]
     # Largest first; ties broken by the smallest member index, so labels are stable.
     order = sorted(found, key=lambda c: (-int(np.sum(raw == c)), int(np.argmax(raw == c))))

@@ -18,6 +18,9 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
 
+#: Batches at least this large are queried on all cores.
+PARALLEL_BATCH = 512
+
 
 class KDTreeClassifier(ClassifierMixin, BaseEstimator):  # type: ignore[misc]
     """k-nearest-neighbour classifier with smoothed vote probabilities.
@@ -70,7 +73,9 @@ class KDTreeClassifier(ClassifierMixin, BaseEstimator):  # type: ignore[misc]
 
     def _neighbors(self, Z: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
         k = min(int(self.n_neighbors), self.labels_.shape[0])
-        dist, idx = self.tree_.query(Z / self.scale_, k=k)
+        # Large batches use every core (threads inside scipy; results are identical).
+        workers = -1 if Z.shape[0] >= PARALLEL_BATCH else 1
+        dist, idx = self.tree_.query(Z / self.scale_, k=k, workers=workers)
         if k == 1:
             dist, idx = dist[:, None], idx[:, None]
         return dist, idx
@@ -78,10 +83,15 @@ class KDTreeClassifier(ClassifierMixin, BaseEstimator):  # type: ignore[misc]
     def predict_proba_fast(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
         """:meth:`predict_proba` without input validation: X must be (n, d) float64."""
         _, idx = self._neighbors(X)
+        return self.proba_from_neighbors(idx)
+
+    def proba_from_neighbors(self, idx: NDArray[np.intp]) -> NDArray[np.float64]:
+        """Smoothed vote shares (n, K) of the training neighbours ``idx`` (n, k)."""
         n_classes = self.classes_.shape[0]
-        votes = np.zeros((X.shape[0], n_classes))
-        rows = np.repeat(np.arange(X.shape[0]), idx.shape[1])
-        np.add.at(votes, (rows, self.labels_[idx].ravel()), 1.0)
+        n = idx.shape[0]
+        # bincount over (row, class) pairs: one pass, no Python loop, no np.add.at.
+        flat = (np.arange(n)[:, None] * n_classes + self.labels_[idx]).ravel()
+        votes = np.bincount(flat, minlength=n * n_classes).reshape(n, n_classes).astype(float)
         prior = float(self.prior)
         return np.asarray((votes + prior / n_classes) / (idx.shape[1] + prior))
 

@@ -32,7 +32,7 @@ from simplehands.errors import ParameterError, SimpleHandsError
 from simplehands.localize.calibration import ConfidenceMap
 from simplehands.localize.classes import find_pose_classes
 from simplehands.localize.knn import KDTreeClassifier
-from simplehands.localize.poses import mean_pose
+from simplehands.localize.poses import canonical_quats, mean_class_poses
 
 #: Count classes: 0, 1, and 2 meaning "two or more".
 COUNT_CLASSES = (0, 1, 2)
@@ -134,6 +134,7 @@ class _Fitted:
     counts: NDArray[np.int64]
     classes: NDArray[np.int64]
     poses: NDArray[np.float64]
+    canonical: NDArray[np.float64]
     representatives: NDArray[np.float64]
     count_map: ConfidenceMap
     accept_map: ConfidenceMap
@@ -192,6 +193,7 @@ class Localizer:
             counts=counts,
             classes=classes,
             poses=poses,
+            canonical=canonical_quats(poses, self.symmetry),
             representatives=found.representatives,
             count_map=ConfidenceMap.fit(raw_c, ok_c),
             accept_map=ConfidenceMap.fit(raw_a, ok_a),
@@ -254,8 +256,10 @@ class Localizer:
         pose_class = np.full(X.shape[0], -1, dtype=np.int64)
         share = np.zeros(X.shape[0])
         second = np.zeros(X.shape[0])
+        class_idx = np.zeros((X.shape[0], 0), dtype=np.intp)
         if class_clf is not None:
-            p = class_clf.predict_proba_fast(X)
+            _, class_idx = class_clf._neighbors(X)
+            p = class_clf.proba_from_neighbors(class_idx)
             labels = class_clf.classes_
             best = np.argmax(p, axis=1)
             pose_class = labels[best].astype(np.int64)
@@ -265,6 +269,7 @@ class Localizer:
             second = real.max(axis=1) if real.shape[1] else second
         pose_class = np.where(count == 1, pose_class, -1)
         return {
+            "class_neighbors": class_idx,
             "count": count,
             "count_share": p_count[np.arange(X.shape[0]), count],
             "pose_class": pose_class,
@@ -311,13 +316,13 @@ class Localizer:
         )
         pose = np.full((X.shape[0], 7), np.nan)
         if fit.class_clf is not None:
-            k = min(self.settings.n_neighbors, fit.single.size)
-            _, idx = fit.class_clf.tree_.query(X, k=k)
-            idx = idx.reshape(X.shape[0], -1)
-            for i in np.nonzero(raw["pose_class"] >= 0)[0]:
-                members = fit.single[idx[i]]
-                members = members[fit.classes[members] == raw["pose_class"][i]]
-                pose[i] = mean_pose(fit.poses[members], self.symmetry)
+            pose = mean_class_poses(
+                fit.poses[:, :3],
+                fit.canonical,
+                fit.classes,
+                fit.single[raw["class_neighbors"]],
+                raw["pose_class"],
+            )
         return Localization(
             count=raw["count"].astype(np.int64),
             count_confidence=fit.count_map(raw["count_share"]),
@@ -381,6 +386,7 @@ class Localizer:
             counts=counts,
             classes=classes,
             poses=arrays["poses"],
+            canonical=canonical_quats(arrays["poses"], model.symmetry),
             representatives=arrays["representatives"],
             count_map=ConfidenceMap(arrays["count_map_x"], arrays["count_map_y"]),
             accept_map=ConfidenceMap(arrays["accept_map_x"], arrays["accept_map_y"]),

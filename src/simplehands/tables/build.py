@@ -171,7 +171,8 @@ def _run_on_dask(
             n_workers=n,
             threads_per_worker=1,
             processes=True,
-            dashboard_address=None,
+            # A random port: a fixed one collides with any other cluster on the machine.
+            dashboard_address=":0",
             silence_logs=logging.ERROR,
         )
         client = Client(cluster)
