@@ -8,8 +8,9 @@ is the hand's spring potential plus gravity (:mod:`simplehands.tables.energy`).
 Metropolis moves at a falling temperature explore the nearby wells; a Nelder-Mead
 polish then settles in the best one found. Candidates where a finger loses the object
 are rejected (the object would fall out): if the minimum found still sits on that
-boundary, or its Hessian is not positive definite, the pose is not a stable grasp and
-the sample records the object as not held.
+boundary, or its Hessian is not positive semi-definite with neutral flat directions,
+the pose is not a stable grasp: the sample records the object as not held and the
+encoders of the empty hand it leaves behind.
 """
 
 from __future__ import annotations
@@ -38,8 +39,12 @@ TEMPERATURE = (1e-4, 1e-7)
 POLISH_ITERATIONS = 120
 #: Finite-difference steps of the stability check's Hessian (m, m, rad).
 HESS_STEP = np.array([2e-5, 2e-5, 5e-4])
-#: Energy changes below this (relative) along a turn mean the turn is a symmetry.
+#: Energy changes below this (relative) along a flat direction make it neutral.
 SYMMETRY_RTOL = 1e-12
+#: Curvatures below this fraction of the largest count as flat.
+FLAT_RTOL = 1e-6
+#: How far (in Hessian steps) a flat direction is probed for neutrality.
+NEUTRAL_STEPS = 20.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -144,18 +149,19 @@ def _simplex(q: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def _stable(energy: Any, q: NDArray[np.float64]) -> bool:
-    """A strict local minimum away from the loss-of-contact boundary.
+    """A local minimum away from the loss-of-contact boundary.
 
-    A direction along which the energy does not change at all (turning a sphere, or a
-    cylinder standing on its end, about the palm normal) is a symmetry of the object,
-    not an instability: it is left out of the positive-definiteness test.
+    The Hessian (central differences, in units of the steps ``HESS_STEP``) must be
+    positive semi-definite, and every direction whose curvature vanishes must be
+    *neutral*: the energy does not change at all along it, a step of ``NEUTRAL_STEPS``
+    either way (turning a sphere about the palm normal, sliding a lying cylinder along
+    its axis). Such a direction is a continuous family of equilibria — the paper's
+    non-isolated poses (Sec. 2.3) — not an instability; the grasp is held.
     """
     h = HESS_STEP
     e0 = energy(q)
-    turn = np.array([0.0, 0.0, 0.1])
-    invariant_psi = all(
-        abs(energy(q + s * turn) - e0) <= SYMMETRY_RTOL * (1.0 + abs(e0)) for s in (-1.0, 1.0)
-    )
+    if not math.isfinite(e0):
+        return False
     hess = np.zeros((3, 3))
     for i in range(3):
         for j in range(i, 3):
@@ -163,10 +169,18 @@ def _stable(energy: Any, q: NDArray[np.float64]) -> bool:
             f = [energy(q + ei + ej), energy(q + ei - ej), energy(q - ei + ej), energy(q - ei - ej)]
             if not all(math.isfinite(v) for v in f):
                 return False
-            hess[i, j] = hess[j, i] = (f[0] - f[1] - f[2] + f[3]) / (4 * h[i] * h[j])
-    if invariant_psi:
-        hess = hess[:2, :2]
-    return bool(math.isfinite(e0) and np.all(np.linalg.eigvalsh(hess) > 0.0))
+            # Dimensionless: the curvature over one step in each coordinate.
+            hess[i, j] = hess[j, i] = (f[0] - f[1] - f[2] + f[3]) / 4.0
+    lam, vecs = np.linalg.eigh(hess)
+    scale = max(float(np.max(np.abs(lam))), 1e-300)
+    for k in range(3):
+        if lam[k] > FLAT_RTOL * scale:
+            continue
+        step = NEUTRAL_STEPS * h * vecs[:, k]
+        for e in (energy(q + step), energy(q - step)):
+            if not (math.isfinite(e) and abs(e - e0) <= SYMMETRY_RTOL * (1.0 + abs(e0))):
+                return False
+    return True
 
 
 def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
@@ -183,5 +197,17 @@ def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict
     row |= kinematic.grasp_row(spec, hand, refined.pose, rng=rng)
     row["encoders_before"] = before["encoders"]
     if not refined.stable:
-        row |= {"held": [False], "n_held": 0, "final_pose": None, "success": False}
+        # No stable pose nearby: the object slides out of the grasp and the fingers
+        # close on nothing, so the encoders read the empty hand.
+        empty = spring_equilibrium(hand, np.full(hand.n_fingers, hand.close_limit))
+        row |= {
+            "held": [False],
+            "n_held": 0,
+            "final_pose": None,
+            "success": False,
+            "encoders": kinematic.read_encoders(hand, empty.angles, rng=rng),
+            "actuator": None if np.isnan(empty.actuator) else empty.actuator,
+            "contacts": [],
+            "energy": empty.energy,
+        }
     return row
