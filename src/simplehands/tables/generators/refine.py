@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import minimize
 
+from simplehands.geometry.rotations import quat_from_axis_angle, quat_multiply
 from simplehands.hands.simple_hand import SimpleHandSpec
 from simplehands.tables.energy import spring_equilibrium
 from simplehands.tables.generators import kinematic
@@ -60,18 +61,8 @@ class Refined:
 def planar_pose(base: NDArray[np.float64], q: NDArray[np.float64]) -> NDArray[np.float64]:
     """``base`` moved by (dx, dy) and turned by psi about the palm normal."""
     dx, dy, psi = q
-    half = 0.5 * psi
-    yaw = np.array([math.cos(half), 0.0, 0.0, math.sin(half)])
-    w1, x1, y1, z1 = yaw
-    w2, x2, y2, z2 = base[3:]
-    quat = np.array(
-        [
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        ]
-    )
+    yaw = quat_from_axis_angle(np.array([0.0, 0.0, 1.0]), psi)
+    quat = quat_multiply(yaw, base[3:])
     # Rotating about the object origin's vertical keeps the resting height exact.
     return np.array([base[0] + dx, base[1] + dy, base[2], *quat])
 
