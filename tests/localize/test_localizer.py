@@ -146,3 +146,28 @@ def test_vectorized_pose_means_equal_the_loop() -> None:
             mean_pose(poses[members], BOX.symmetry) if predicted[i] >= 0 else np.full(7, np.nan)
         )
         np.testing.assert_allclose(got[i], expected, atol=1e-12)
+
+
+def test_confidence_is_calibrated_on_a_held_out_table() -> None:
+    # Noisy encoders make classes 1 and 2 partly overlap, so confidences spread over
+    # (0, 1); on a table the model never saw, grasps of confidence p must be right a
+    # fraction ~p of the time (the reliability curve).
+    from simplehands.localize.calibration import reliability_curve
+    from simplehands.localize.localizer import assign_classes
+
+    rng = np.random.default_rng(9)
+
+    def noisy(n: int):  # type: ignore[no-untyped-def]
+        enc, held, final, truth = synthetic_table(n, rng=rng)
+        return enc + 0.06 * rng.normal(size=enc.shape), held, final, truth
+
+    enc, held, final, _ = noisy(6000)
+    model = Localizer(LocalizerSettings(use_actuator=False, n_neighbors=25), BOX.symmetry)
+    model.fit(enc, held, final)
+    enc_t, held_t, final_t, _ = noisy(4000)
+    pred = model.predict(enc_t)
+    truth = np.where(held_t == 1, assign_classes(model, final_t), -1)
+    right = (held_t == 1) & (pred.pose_class == truth) & (truth >= 0)
+    assert 0.2 < pred.confidence.mean() < 0.95  # not a trivial, all-certain case
+    curve = reliability_curve(pred.confidence, right)
+    assert curve["ece"][0] < 0.05
