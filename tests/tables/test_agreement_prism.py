@@ -27,8 +27,9 @@ RHO = 2e-4
 #: proposals end at 0.05 mm and the polish is to 1e-7 in (x, y).
 POSE_TOL = 5e-5
 #: Angles after the first-order capsule correction asin(rho / l); what is left is
-#: second order in rho / l (~3e-5) plus the obliquity of the edge to the finger plane.
-ANGLE_TOL = 1e-3
+#: second order in rho / l plus the obliquity of the edge to the finger plane (measured
+#: up to 5.3e-5 rad).
+ANGLE_TOL = 2e-4
 
 
 @pytest.fixture(scope="module")
