@@ -21,7 +21,7 @@ def test_help_is_fast_and_lists_commands() -> None:
     proc = run("--help")
     elapsed = time.perf_counter() - t0
     assert proc.returncode == 0
-    for name in ("stability", "sim", "figures", "demo"):
+    for name in ("stability", "sim", "table", "localize", "figures", "demo"):
         assert name in proc.stdout
     # A generous bound for a loaded CI machine; interactively it is ~0.15 s.
     assert elapsed < 2.0
@@ -35,6 +35,8 @@ def test_help_imports_no_science_stack() -> None:
         "CliRunner().invoke(cli, ['--help'])\n"
         "CliRunner().invoke(cli, ['stability', '--help'])\n"
         "CliRunner().invoke(cli, ['sim', '--help'])\n"
+        "CliRunner().invoke(cli, ['table', '--help'])\n"
+        "CliRunner().invoke(cli, ['localize', '--help'])\n"
         "heavy = [m for m in ('numpy', 'scipy', 'mujoco', 'matplotlib') if m in sys.modules]\n"
         "print(','.join(heavy))\n"
     )
