@@ -4,7 +4,16 @@ The stateful, thin layer (ARCHITECTURE.md): specs in, frozen outcomes out; MuJoC
 ``MjData`` stays inside :class:`~simplehands.sim.physics.Physics`.
 """
 
-from simplehands.sim.episode import EpisodeSpec, physics_for, run_grasp
+from simplehands.sim.episode import (
+    EpisodeSpec,
+    close,
+    held_objects,
+    physics_for,
+    reach,
+    release,
+    run_grasp,
+    withdraw,
+)
 from simplehands.sim.outcome import GraspOutcome
 from simplehands.sim.physics import Physics
 from simplehands.sim.scene import SceneSpec, scene_mjcf
@@ -17,7 +26,12 @@ __all__ = [
     "SceneSpec",
     "SettleCriteria",
     "SettleDetector",
+    "close",
+    "held_objects",
     "physics_for",
+    "reach",
+    "release",
     "run_grasp",
+    "withdraw",
     "scene_mjcf",
 ]

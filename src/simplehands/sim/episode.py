@@ -17,12 +17,19 @@ from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
+from numpy.typing import NDArray
 
-from simplehands.errors import check_int_range, check_nonnegative, check_positive
+from simplehands.errors import (
+    ParameterError,
+    check_finite,
+    check_int_range,
+    check_nonnegative,
+    check_positive,
+)
 from simplehands.hands.simple_hand import SimpleHandSpec
 from simplehands.sim.outcome import GraspOutcome
 from simplehands.sim.physics import Physics, compile_model
-from simplehands.sim.prep import drop_objects, shake_bin, sweep_bin
+from simplehands.sim.prep import drop_objects, hover_height, hover_over_pile, shake_bin, sweep_bin
 from simplehands.sim.runner import Diverged, Runner
 from simplehands.sim.scene import SceneLayout, SceneSpec, scene_mjcf
 from simplehands.sim.settle import SettleCriteria, SettleDetector
@@ -55,6 +62,12 @@ class EpisodeSpec:
         Reach down to this palm height (world z) whatever is touched on the way, the
         force-limited wrist yielding where it is blocked; ``None`` stops at the first
         contact.
+    grasp_xy : (2,) float, m, optional
+        World (x, y) of the palm centre for the blind grasp of :func:`run_grasp`;
+        ``None`` grasps where the preparation leaves the hand: above the object
+        (table), the bin centre, or the heap at the end of a sweep.
+    grasp_yaw : float, rad
+        Wrist yaw of the grasp (about world z).
     """
 
     reach_speed: float = 0.2  # (real) a careful approach
@@ -68,6 +81,8 @@ class EpisodeSpec:
     shake: bool = False
     sweep: bool = False
     reach_depth: float | None = None
+    grasp_xy: tuple[float, float] | None = None
+    grasp_yaw: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("reach_speed", "lift_height", "lift_speed", "penetration_tol"):
@@ -79,6 +94,12 @@ class EpisodeSpec:
             object.__setattr__(
                 self, "reach_depth", check_nonnegative("reach_depth", self.reach_depth)
             )
+        if self.grasp_xy is not None:
+            xy = tuple(float(v) for v in self.grasp_xy)
+            if len(xy) != 2 or not all(math.isfinite(v) for v in xy):
+                raise ParameterError("grasp_xy", self.grasp_xy, "two finite numbers (m)")
+            object.__setattr__(self, "grasp_xy", xy)
+        object.__setattr__(self, "grasp_yaw", check_finite("grasp_yaw", self.grasp_yaw))
 
 
 #: Physics objects by (hand, scene XML), per thread: a batch of episodes reuses one
@@ -177,11 +198,13 @@ def run_grasp(
             if ep.sweep:
                 sweep_bin(runner, speed=ep.reach_speed)
         if physics.layout.palm_down:
-            _reach(runner, ep)
-        if not _close(runner, ep):
+            here = physics.wrist_position()
+            xy = ep.grasp_xy if ep.grasp_xy is not None else (float(here[0]), float(here[1]))
+            reach(runner, ep, xy=xy, yaw=ep.grasp_yaw)
+        if not close(runner, ep):
             status, detail = "timeout", "the grasp did not settle"
         z_before = physics.object_positions()[:, 2].copy()
-        if not _withdraw(runner, ep):
+        if not withdraw(runner, ep):
             status, detail = "timeout", "the withdraw did not settle"
     except Diverged as exc:
         status, detail = "diverged", str(exc)
@@ -198,9 +221,7 @@ def run_grasp(
         contact_points = physics.hand_object_contacts()
         encoders = physics.encoders(rng=rng)
         poses = physics.object_poses_in_hand()
-        touch_hand, touch_floor = physics.contacts()
-        lifted = physics.object_positions()[:, 2] - z_before >= 0.5 * ep.lift_height
-        held = touch_hand & lifted & ~touch_floor
+        held = held_objects(physics, z_before, ep)
     return GraspOutcome(
         encoders=encoders,
         object_poses=poses,
@@ -216,7 +237,54 @@ def run_grasp(
     )
 
 
-def _reach(runner: Runner, ep: EpisodeSpec) -> None:
+def held_objects(
+    physics: Physics, z_before: NDArray[np.float64], ep: EpisodeSpec
+) -> NDArray[np.bool_]:
+    """Which objects the hand holds after the withdraw.
+
+    Parameters
+    ----------
+    physics : Physics
+        After :func:`withdraw`.
+    z_before : (n,) float, m
+        Object heights (world z) after the close, before the withdraw.
+    ep : EpisodeSpec
+
+    Returns
+    -------
+    (n,) bool
+        Touching the hand, lifted by at least half the lift, and touching neither the
+        floor nor the bin (an object pinned against a wall is not held).
+    """
+    touch_hand, touch_floor = physics.contacts()
+    lifted = physics.object_positions()[:, 2] - z_before >= 0.5 * ep.lift_height
+    return np.asarray(touch_hand & lifted & ~touch_floor & ~physics.removed)
+
+
+def reach(
+    runner: Runner,
+    ep: EpisodeSpec,
+    *,
+    xy: tuple[float, float] = (0.0, 0.0),
+    yaw: float = 0.0,
+) -> None:
+    """Bring the palm-down hand above world ``xy`` (m) with wrist ``yaw`` (rad), then
+    lower it until it touches something (or to ``ep.reach_depth``) and press on with
+    the compliant wrist.
+
+    If the hand is not already there, it is lifted to clear every object and the bin
+    wall and put over ``xy`` through free space (a set-up move: no contact changes);
+    the descent is simulated.
+    """
+    ph = runner.physics
+    here = ph.wrist_position()
+    if abs(here[0] - xy[0]) > 1e-9 or abs(here[1] - xy[1]) > 1e-9 or abs(here[3] - yaw) > 1e-9:
+        z = max(float(here[2]), hover_height(runner))
+        ph.teleport_wrist((xy[0], xy[1], z, yaw))
+    _descend(runner, ep)
+
+
+def _descend(runner: Runner, ep: EpisodeSpec) -> None:
     """Lower the palm-down hand until it touches something (or to ``reach_depth``),
     then press on with the compliant wrist."""
     ph = runner.physics
@@ -265,15 +333,27 @@ def _settle(runner: Runner, ep: EpisodeSpec, start: float) -> bool:
     return runner.run_until(done, start - ph.time + ep.settle.timeout)
 
 
-def _close(runner: Runner, ep: EpisodeSpec) -> bool:
-    """Ramp the actuator to its final command; settle after the ramp."""
+def close(runner: Runner, ep: EpisodeSpec) -> bool:
+    """Ramp the actuator to its final command and settle after the ramp.
+
+    Returns
+    -------
+    bool
+        False if the settle detector timed out.
+    """
     ph = runner.physics
     ramp = ph.start_close()
     return _settle(runner, ep, ph.time + ramp)
 
 
-def _withdraw(runner: Runner, ep: EpisodeSpec) -> bool:
-    """Lift the hand by ``lift_height`` (world +z) and settle again."""
+def withdraw(runner: Runner, ep: EpisodeSpec) -> bool:
+    """Lift the hand by ``lift_height`` (world +z) and settle again.
+
+    Returns
+    -------
+    bool
+        False if the settle detector timed out.
+    """
     ph = runner.physics
     goal = ph.wrist_position()[2] + ep.lift_height
     ph.set_wrist_velocity(vz=ep.lift_speed)
@@ -283,3 +363,30 @@ def _withdraw(runner: Runner, ep: EpisodeSpec) -> bool:
     target[2] = goal
     ph.set_wrist_target(target)
     return _settle(runner, ep, ph.time)
+
+
+#: Longest wait for the fingers to open and for released objects to land (s).
+RELEASE_TIMEOUT = 2.0
+#: Time given to released objects to fall back into the bin and settle (s).
+RELEASE_FALL = 0.5
+
+
+def release(runner: Runner, ep: EpisodeSpec) -> None:
+    """Open the fingers where the hand is (above the bin after a withdraw), let what
+    they held fall back, and return the open hand to its start above the bin centre.
+
+    The actuator ramps back to its open command at the closing speed, and the fingers
+    open until nothing touches the hand (at most ``RELEASE_TIMEOUT`` s); the objects
+    get ``RELEASE_FALL`` s to land. The soft actuator spring would take seconds more
+    to bring the empty fingers back to ``open_angle``, so they are put there (a set-up
+    move in free space), and the hand over the pile at (0, 0), yaw 0, ready for the
+    next :func:`reach`.
+    """
+    ph = runner.physics
+    ramp = ph.start_open()
+    runner.run_for(ramp)
+    ph.stop_actuator()
+    runner.run_until(lambda: not ph.contacts()[0].any(), RELEASE_TIMEOUT)
+    runner.run_for(RELEASE_FALL)
+    ph.open_fingers_now()
+    hover_over_pile(runner, (0.0, 0.0))

@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from simplehands.errors import SimpleHandsError
+from simplehands.errors import ParameterError, SimpleHandsError
 from simplehands.hands.mjcf import (
     PALM_BODY,
     SHAFT_JOINT,
@@ -122,6 +122,7 @@ class Physics:
         self._bad_warnings = np.array([int(w) for w in _BAD_WARNINGS])
         bin_id = name2id(mujoco.mjtObj.mjOBJ_BODY, "bin")
         self._bin_mocap = int(m.body_mocapid[bin_id]) if bin_id >= 0 else -1
+        self._removed = np.zeros(len(self._obj_body), bool)
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -139,6 +140,7 @@ class Physics:
         d.act[self._close_act] = self.hand.open_angle
         if self.hand.coupling != "three-spring":
             d.qpos[m.jnt_qposadr[m.joint("shaft").id]] = self.hand.open_angle
+        self._removed[:] = False
         mujoco.mj_forward(m, d)
 
     @property
@@ -169,6 +171,27 @@ class Physics:
         v = self._obj_v[k]
         self._d.qvel[v : v + 6] = 0.0
 
+    def remove_object(self, k: int) -> None:
+        """Take object ``k`` out of the scene for good (an accepted part leaves the bin).
+
+        It is parked at rest on the ground plane, 10 m away and 0.5 m from any other
+        parked object, so it never touches the hand, the bin or another object again;
+        the model (shared between Physics objects) is not changed. :meth:`reset`
+        brings it back.
+        """
+        if not 0 <= k < self.n_objects:
+            raise ParameterError("object", k, f"an object index in 0..{self.n_objects - 1}")
+        low = float(self.scene.object_list()[k].bounding_radius)
+        ground = float(self._m.geom_pos[self._m.geom("floor").id][2])
+        self.set_object_pose(k, (10.0 + 0.5 * k, 10.0, ground + low + 1e-3), (1.0, 0.0, 0.0, 0.0))
+        self._removed[k] = True
+        mujoco.mj_forward(self._m, self._d)
+
+    @property
+    def removed(self) -> NDArray[np.bool_]:
+        """(n,) which objects :meth:`remove_object` has taken out since the reset."""
+        return self._removed.copy()
+
     # ---------------------------------------------------------------- commands
     def set_wrist_velocity(self, vx: float = 0.0, vy: float = 0.0, vz: float = 0.0) -> None:
         """World-frame speed of the wrist servos' targets (m/s); yaw held."""
@@ -198,6 +221,33 @@ class Physics:
         """Start the actuator ramp; returns its duration (s)."""
         self._d.ctrl[self._close_act] = self._close_speed
         return self.hand.close_time
+
+    def start_open(self) -> float:
+        """Ramp the closing actuators back to the open command at the closing speed;
+        returns the ramp's duration (s). The command stops at ``open_angle`` (its
+        ``actrange``)."""
+        d = self._d
+        travel = float(np.max(d.act[self._close_act])) - self.hand.open_angle
+        d.ctrl[self._close_act] = -self._close_speed
+        return max(travel, 0.0) / self._close_speed
+
+    def open_fingers_now(self) -> None:
+        """Put fingers, shaft and closing command at ``open_angle``, at rest (a set-up
+        move for a hand in free space: the soft actuator spring would take seconds)."""
+        m, d = self._m, self._d
+        d.qpos[self._finger_q] = self.hand.open_angle
+        d.qvel[self._finger_v] = 0.0
+        d.act[self._close_act] = self.hand.open_angle
+        d.ctrl[self._close_act] = 0.0
+        if self.hand.coupling != "three-spring":
+            j = m.joint(SHAFT_JOINT).id
+            d.qpos[m.jnt_qposadr[j]] = self.hand.open_angle
+            d.qvel[m.jnt_dofadr[j]] = 0.0
+        mujoco.mj_forward(m, d)
+
+    def stop_actuator(self) -> None:
+        """Hold the closing actuators' commands where they are."""
+        self._d.ctrl[self._close_act] = 0.0
 
     def close_done(self) -> bool:
         """The ramp has reached its final command."""

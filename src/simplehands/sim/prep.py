@@ -63,22 +63,31 @@ def drop_objects(runner: Runner, *, rng: np.random.Generator, settle_time: float
         ph.set_object_pose(k, p, random_quaternion(rng))
     ph.forward()
     runner.run_for(settle_time)
-    _hover_over_pile(runner)
+    hover_over_pile(runner)
 
 
-def _hover_over_pile(runner: Runner, xy: tuple[float, float] = (0.0, 0.0)) -> None:
-    """Put the hand at ``xy`` just above the highest object (set-up only: it moves
-    through free space above the bin, so teleporting changes no contact)."""
+def hover_height(runner: Runner) -> float:
+    """Palm height (world z, m) that puts the open fingertips 10 mm above the highest
+    object still in the scene and above the bin wall."""
     ph = runner.physics
     top = max(
         (
             p[2] + float(o.bounding_radius)
-            for p, o in zip(ph.object_positions(), ph.scene.object_list(), strict=True)
+            for p, o, gone in zip(
+                ph.object_positions(), ph.scene.object_list(), ph.removed, strict=True
+            )
+            if not gone
         ),
         default=0.0,
     )
     top = max(top, ph.scene.bin_wall_height)
-    ph.teleport_wrist((xy[0], xy[1], top + _tip_drop(runner) + 0.01, 0.0))
+    return top + _tip_drop(runner) + 0.01
+
+
+def hover_over_pile(runner: Runner, xy: tuple[float, float] = (0.0, 0.0), yaw: float = 0.0) -> None:
+    """Put the hand at ``xy`` just above the highest object (set-up only: it moves
+    through free space above the bin, so teleporting changes no contact)."""
+    runner.physics.teleport_wrist((xy[0], xy[1], hover_height(runner), yaw))
 
 
 def shake_bin(
@@ -102,7 +111,7 @@ def shake_bin(
         runner.chunk()
     ph.set_bin_offset((0.0, 0.0))
     runner.run_for(settle_time)
-    _hover_over_pile(runner)
+    hover_over_pile(runner)
 
 
 def sweep_reach(runner: Runner, margin: float = 0.005) -> float:
@@ -130,7 +139,7 @@ def sweep_bin(
     reach = sweep_reach(runner)
     sweep_z = _tip_drop(runner) + clearance
     for _ in range(passes):
-        _hover_over_pile(runner, (reach, 0.0))
+        hover_over_pile(runner, (reach, 0.0))
         z_high = ph.wrist_position()[2]
         ph.set_wrist_velocity(vz=-speed)
         runner.run_until(lambda: ph.wrist_target()[2] <= sweep_z, 5.0)
@@ -139,4 +148,4 @@ def sweep_bin(
         ph.set_wrist_velocity(vz=speed)
         runner.run_until(lambda: bool(ph.wrist_target()[2] >= z_high), 5.0)  # noqa: B023
         ph.set_wrist_velocity()
-    _hover_over_pile(runner, (-reach, 0.0))
+    hover_over_pile(runner, (-reach, 0.0))
