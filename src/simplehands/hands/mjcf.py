@@ -144,9 +144,11 @@ def hand_mjcf(
           <!-- The single actuator coordinate of Sec. 2.2: a motor shaft the finger springs
                pull against. -->
           <body name="shaft" pos="0 0 {_f(-0.5 * s.palm_thickness)}" gravcomp="1">
-            <joint name="{SHAFT_JOINT}" type="hinge" axis="0 0 1" damping="0.03" armature="1e-4"/>
-            <!-- damping 0.03 N m s/rad: closes the free fingers in about close_time (tuned);
-                 armature: a small motor's rotor through its gearbox (real) -->
+            <joint name="{SHAFT_JOINT}" type="hinge" axis="0 0 1"
+                   damping="{_f(s.shaft_damping)}" armature="1e-4"/>
+            <!-- damping shaft_damping (0.03 N m s/rad by default: closes the free fingers
+                 in about close_time) (tuned); armature: a small motor's rotor through its
+                 gearbox (real) -->
             <inertial pos="0 0 0" mass="0.01" diaginertia="1e-6 1e-6 1e-6"/>
           </body>"""
 

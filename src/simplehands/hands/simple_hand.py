@@ -94,6 +94,9 @@ class SimpleHandSpec:
         Coulomb friction of the palm and finger surfaces; 0 is frictionless (Sec. 1.1).
     wrist_force : float, N
         Force limit of the wrist's approach (z) servo: how hard the hand can push.
+    shaft_damping : float, N m s/rad
+        Viscous damping of the actuator shaft (``four-spring``, ``stall``): with the
+        shaft torque it sets how fast the fingers close, so how hard they hit.
     """
 
     n_fingers: int = 3  # (paper) Fig. 2: three fingers at 120 degrees
@@ -117,6 +120,7 @@ class SimpleHandSpec:
     encoder_noise: float = 0.0  # (paper) ideal sensing unless asked
     friction: float = 0.0  # (paper) "low-friction palm and fingers", Sec. 1.1
     wrist_force: float = 5.0  # (tuned) compliant wrist: the floor can push the hand up
+    shaft_damping: float = 0.03  # (tuned) closes the free fingers in about close_time
 
     def __post_init__(self) -> None:
         check_int_range("n_fingers", self.n_fingers, 2, 12)
@@ -132,6 +136,7 @@ class SimpleHandSpec:
             "finger_mass",
             "palm_mass",
             "wrist_force",
+            "shaft_damping",
         ):
             object.__setattr__(self, name, check_positive(name, getattr(self, name)))
         for name in ("finger_damping", "encoder_resolution", "encoder_noise", "friction"):
@@ -213,3 +218,41 @@ class SimpleHandSpec:
         except tomllib.TOMLDecodeError as exc:
             raise SimpleHandsError(f"invalid TOML for the hand: {exc}") from None
         return cls.from_dict(data.get("hand", data))
+
+
+def bin_hand(**overrides: Any) -> SimpleHandSpec:
+    """The hand design tuned for blind capture of parts in a bin (Sec. 1.1, Figs. 2-3).
+
+    The default :class:`SimpleHandSpec` is the one the analysis of Sec. 2 and the grasp
+    tables are built for; in the bin it captures almost nothing (its frictionless
+    fingertips ride over lying cylinders and a fast close flings parts out between the
+    fingers). This design changes what ``benchmarks/capture_rates.py`` showed to matter
+    (docs/derivations/capture.md); every other field keeps its default.
+
+    Parameters
+    ----------
+    **overrides
+        Fields to change on top of the design.
+
+    Returns
+    -------
+    SimpleHandSpec
+    """
+    design: dict[str, Any] = {
+        # (tuned) a fourth finger closes the gaps through which a squeezed part
+        # escapes between two of three fingers (the pickup tool of Fig. 1 has four).
+        "n_fingers": 4,
+        # (tuned) with the palm on a lying part the tips reach the floor at its edge.
+        "finger_length": 0.06,
+        # (tuned) open to vertical: the fingertips land on the floor, not on parts.
+        "open_angle": 0.0,
+        # (tuned) a slow, gentle close: a fast one hits and throws the parts.
+        "close_time": 1.0,
+        "shaft_damping": 0.1,
+        "motor_stiffness": 0.02,
+        # (tuned) a light wrist: the pile pushes the hand up instead of being crushed.
+        "wrist_force": 2.0,
+        # (tuned) the smallest hand friction that holds parts on the lift; 0.2 held none.
+        "friction": 0.3,
+    }
+    return SimpleHandSpec(**{**design, **overrides})

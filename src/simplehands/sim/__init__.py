@@ -6,6 +6,7 @@ The stateful, thin layer (ARCHITECTURE.md): specs in, frozen outcomes out; MuJoC
 
 from simplehands.sim.episode import (
     EpisodeSpec,
+    bin_episode,
     close,
     held_objects,
     physics_for,
@@ -16,22 +17,24 @@ from simplehands.sim.episode import (
 )
 from simplehands.sim.outcome import GraspOutcome
 from simplehands.sim.physics import Physics
-from simplehands.sim.scene import SceneSpec, scene_mjcf
+from simplehands.sim.scene import BIN_FRICTION, SceneSpec, scene_mjcf
 from simplehands.sim.settle import SettleCriteria, SettleDetector
 
 __all__ = [
+    "BIN_FRICTION",
     "EpisodeSpec",
     "GraspOutcome",
     "Physics",
     "SceneSpec",
     "SettleCriteria",
     "SettleDetector",
+    "bin_episode",
     "close",
     "held_objects",
     "physics_for",
     "reach",
     "release",
     "run_grasp",
-    "withdraw",
     "scene_mjcf",
+    "withdraw",
 ]

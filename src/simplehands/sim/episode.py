@@ -14,6 +14,7 @@ import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -300,7 +301,11 @@ def _descend(runner: Runner, ep: EpisodeSpec) -> None:
         runner.run_until(lambda: ph.hand_in_contact() or ph.wrist_target()[2] <= limit, 10.0)
     ph.set_wrist_velocity()
     target = ph.wrist_target()
-    target[2] = max(ph.wrist_position()[2] - ep.press, limit)
+    # With a reach depth the servo keeps aiming at it (the wrist yields, force-limited,
+    # where the pile or the floor blocks the hand); otherwise ``press`` past contact.
+    target[2] = (
+        limit if ep.reach_depth is not None else max(ph.wrist_position()[2] - ep.press, limit)
+    )
     ph.set_wrist_target(target)
 
 
@@ -390,3 +395,14 @@ def release(runner: Runner, ep: EpisodeSpec) -> None:
     runner.run_for(RELEASE_FALL)
     ph.open_fingers_now()
     hover_over_pile(runner, (0.0, 0.0))
+
+
+def bin_episode(**overrides: Any) -> EpisodeSpec:
+    """The episode that goes with :func:`simplehands.hands.simple_hand.bin_hand`.
+
+    The wrist aims the palm at ``reach_depth`` = 20 mm above the bin floor whatever it
+    touches on the way, so the light (force-limited) wrist settles the palm onto the
+    parts while the fingertips close along the floor (docs/derivations/capture.md).
+    (tuned)
+    """
+    return EpisodeSpec(**{"reach_depth": 0.02, **overrides})

@@ -34,6 +34,11 @@ PALM_UP = (1.0, 0.0, 0.0, 0.0)
 #: Height of the palm in the palm scene (m): well above the floor, so an object that
 #: falls off lands far from the hand.
 PALM_SCENE_HEIGHT = 0.4
+#: Friction of the bin and its parts for capture measurements with ``bin_hand`` (the
+#: SceneSpec default stays 0, the paper's frictionless analysis): (tuned) the smallest
+#: that let the fingertips drag lying parts instead of sliding over them
+#: (docs/derivations/capture.md).
+BIN_FRICTION = 0.1
 #: Clearance between the open fingertips and the highest object at the start (m).
 START_CLEARANCE = 0.01
 
