@@ -57,3 +57,12 @@ def test_shake_moves_the_objects_and_brings_the_bin_home() -> None:
     assert np.max(np.linalg.norm(after - before, axis=1)) > 1e-3
     _model, data = physics._handles()
     np.testing.assert_allclose(data.mocap_pos[0, :2], 0.0)
+
+
+def test_the_sweep_leaves_the_hand_grasp_offset_in_from_its_end() -> None:
+    scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:2"), friction=0.1)
+    physics = Physics(SimpleHandSpec(), scene)
+    runner = Runner(physics, chunk_steps=20)
+    drop_objects(runner, rng=np.random.default_rng(1), settle_time=0.3)
+    sweep_bin(runner, passes=1, grasp_offset=0.02)
+    assert physics.wrist_position()[0] == pytest.approx(-sweep_reach(runner) + 0.02)

@@ -252,7 +252,8 @@ def bin_hand(**overrides: Any) -> SimpleHandSpec:
         "motor_stiffness": 0.02,
         # (tuned) a light wrist: the pile pushes the hand up instead of being crushed.
         "wrist_force": 2.0,
-        # (tuned) the smallest hand friction that holds parts on the lift; 0.2 held none.
-        "friction": 0.3,
+        # (tuned) hand friction: 0.2 held no cylinder in 20 grasps, 0.3 10/40, 0.4 11/20,
+        # 0.5 5/20 (docs/derivations/capture.md): capture costs friction.
+        "friction": 0.4,
     }
     return SimpleHandSpec(**{**design, **overrides})

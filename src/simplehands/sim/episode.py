@@ -69,6 +69,9 @@ class EpisodeSpec:
         (table), the bin centre, or the heap at the end of a sweep.
     grasp_yaw : float, rad
         Wrist yaw of the grasp (about world z).
+    sweep_grasp_offset : float, m
+        After a sweep, how far from the sweep's end toward the bin centre (+x) the
+        grasp of :func:`run_grasp` goes when ``grasp_xy`` is ``None``.
     """
 
     reach_speed: float = 0.2  # (real) a careful approach
@@ -84,6 +87,7 @@ class EpisodeSpec:
     reach_depth: float | None = None
     grasp_xy: tuple[float, float] | None = None
     grasp_yaw: float = 0.0
+    sweep_grasp_offset: float = 0.0  # (paper) Fig. 3: the grasp follows the sweep
 
     def __post_init__(self) -> None:
         for name in ("reach_speed", "lift_height", "lift_speed", "penetration_tol"):
@@ -101,6 +105,9 @@ class EpisodeSpec:
                 raise ParameterError("grasp_xy", self.grasp_xy, "two finite numbers (m)")
             object.__setattr__(self, "grasp_xy", xy)
         object.__setattr__(self, "grasp_yaw", check_finite("grasp_yaw", self.grasp_yaw))
+        object.__setattr__(
+            self, "sweep_grasp_offset", check_finite("sweep_grasp_offset", self.sweep_grasp_offset)
+        )
 
 
 #: Physics objects by (hand, scene XML), per thread: a batch of episodes reuses one
@@ -197,7 +204,7 @@ def run_grasp(
             if ep.shake:
                 shake_bin(runner)
             if ep.sweep:
-                sweep_bin(runner, speed=ep.reach_speed)
+                sweep_bin(runner, speed=ep.reach_speed, grasp_offset=ep.sweep_grasp_offset)
         if physics.layout.palm_down:
             here = physics.wrist_position()
             xy = ep.grasp_xy if ep.grasp_xy is not None else (float(here[0]), float(here[1]))
@@ -402,7 +409,10 @@ def bin_episode(**overrides: Any) -> EpisodeSpec:
 
     The wrist aims the palm at ``reach_depth`` = 20 mm above the bin floor whatever it
     touches on the way, so the light (force-limited) wrist settles the palm onto the
-    parts while the fingertips close along the floor (docs/derivations/capture.md).
-    (tuned)
+    parts while the fingertips close along the floor (docs/derivations/capture.md);
+    after a sweep the grasp goes 20 mm in from the sweep's end. (tuned)
     """
-    return EpisodeSpec(**{"reach_depth": 0.02, **overrides})
+    # (tuned) after a sweep the heap spreads under the whole hand; grasping 20 mm in
+    # from the sweep's end (fingertips 25 mm from the wall) held 9/20 cylinders where
+    # the sweep's end held 3/20 and the bin centre 2/20.
+    return EpisodeSpec(**{"reach_depth": 0.02, "sweep_grasp_offset": 0.02, **overrides})

@@ -125,15 +125,20 @@ def sweep_reach(runner: Runner, margin: float = 0.005) -> float:
 
 
 def sweep_bin(
-    runner: Runner, *, speed: float = 0.2, clearance: float = 0.005, passes: int = 2
+    runner: Runner,
+    *,
+    speed: float = 0.2,
+    clearance: float = 0.005,
+    passes: int = 2,
+    grasp_offset: float = 0.0,
 ) -> None:
     """Heap the objects against the -x wall with the open fingertips (Fig. 3).
 
     The hand is placed over the +x side (fingertips clear of the walls), lowered
     until its fingertips are ``clearance`` above the floor (or it touches something;
     the wrist is compliant), pushed along -x as far as the walls allow, and lifted;
-    ``passes`` times. The grasp that follows is made over the heap, at the end of the
-    sweep.
+    ``passes`` times. The hand is left over the heap for the grasp that follows:
+    ``grasp_offset`` m from the end of the sweep toward the bin centre.
     """
     ph = runner.physics
     reach = sweep_reach(runner)
@@ -148,4 +153,4 @@ def sweep_bin(
         ph.set_wrist_velocity(vz=speed)
         runner.run_until(lambda: bool(ph.wrist_target()[2] >= z_high), 5.0)  # noqa: B023
         ph.set_wrist_velocity()
-    hover_over_pile(runner, (-reach, 0.0))
+    hover_over_pile(runner, (-reach + grasp_offset, 0.0))
