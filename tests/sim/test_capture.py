@@ -71,4 +71,6 @@ def test_bin_hand_is_a_validated_spec_with_overrides() -> None:
     assert isinstance(hand, SimpleHandSpec)
     assert hand.friction == 0.5 and hand.n_fingers == 4
     assert SimpleHandSpec.from_dict(hand.to_dict()) == hand
-    assert bin_episode(press=0.0).reach_depth == EpisodeSpec(reach_depth=0.02).reach_depth
+    ep = bin_episode(press=0.0)
+    assert ep.press == 0.0 and ep.reach_depth == bin_episode().reach_depth is not None
+    assert ep.sweep_grasp_offset > 0.0 and EpisodeSpec().sweep_grasp_offset == 0.0
