@@ -141,6 +141,7 @@ def test_localize_fit_predict_eval_ambiguity(tables: tuple[Path, Path], tmp_path
             "object",
         ),
         (["table", "info", "no/such/dir"], "table"),
+        (["table", "build", "--design", "moon", "--out", "x"], "--design"),
     ],
 )
 def test_bad_input_one_line_exit_2(args: list[str], needle: str, tmp_path: Path) -> None:

@@ -107,3 +107,26 @@ def test_dynamic_palm_table(tmp_path: Path) -> None:
     assert table.num_rows == 6
     assert set(table.column("status").to_pylist()) == {"ok"}
     assert all(n == 1 for n in table.column("n_held").to_pylist())
+
+
+def test_bin_design_table_records_its_design(tmp_path: Path) -> None:
+    from simplehands.hands.simple_hand import bin_hand
+    from simplehands.tables.designs import design_settings
+
+    hand, episode, friction = design_settings("bin")
+    assert hand == bin_hand().to_dict() and "reach_depth" in episode
+    spec = TableSpec(
+        objects="cylinder:4",
+        scene="bin",
+        generator="dynamic",
+        samples=2,
+        chunk_size=2,
+        hand=hand,
+        episode=episode | {"shake": True},
+        friction=friction or 0.0,
+    )
+    table, loaded = load(build_table(spec, tmp_path / "b", workers=0, progress=False).out_dir)
+    assert loaded.episode["shake"] is True and loaded.hand["n_fingers"] == 4
+    assert table.num_rows == 2
+    assert all(len(e) == 4 for e in table.column("encoders").to_pylist())
+    assert all(b is not None for b in table.column("bin_seed").to_pylist())

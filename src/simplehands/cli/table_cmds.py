@@ -35,6 +35,9 @@ from simplehands.cli.output import emit, json_option
 @click.option("--chunk-size", type=int, default=None, help="Samples per part/task.")
 @click.option("--friction", type=float, default=None, help="Friction coefficient.")
 @click.option("--radius", type=float, default=None, help="Object radius override, m.")
+@click.option("--design", default=None, help="Hand design: default (Sec. 2) or bin (clutter).")
+@click.option("--shake", is_flag=True, help="Shake the bin before each grasp (bin scene).")
+@click.option("--sweep", is_flag=True, help="Sweep the bin before each grasp (bin scene).")
 @click.option("--quiet", is_flag=True, help="No progress output.")
 @json_option
 def build(
@@ -52,6 +55,9 @@ def build(
     chunk_size: int | None,
     friction: float | None,
     radius: float | None,
+    design: str | None,
+    shake: bool,
+    sweep: bool,
     quiet: bool,
     as_json: bool,
 ) -> None:
@@ -66,7 +72,21 @@ def build(
     overrides = dict(spec.object_overrides)
     if radius is not None:
         overrides["radius"] = radius
+    hand, episode = spec.hand, dict(spec.episode)
+    if design is not None:
+        from simplehands.tables.designs import design_settings
+
+        hand, design_episode, design_friction = design_settings(design)
+        episode = design_episode | episode
+        if friction is None:
+            friction = design_friction
+    if shake:
+        episode["shake"] = True
+    if sweep:
+        episode["sweep"] = True
     spec = spec.with_overrides(
+        hand=hand,
+        episode=episode,
         objects=object_ or objects,
         scene=scene,
         generator=generator,

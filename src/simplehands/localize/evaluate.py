@@ -32,7 +32,7 @@ def evaluate(
     resolution: float = 0.0,
     rng: np.random.Generator,
 ) -> dict[str, Any]:
-    """Metrics of ``model`` on ``table`` (only rows whose simulation is ``ok``).
+    """Metrics of ``model`` on ``table`` (every row whose simulation did not diverge).
 
     Returns
     -------
@@ -44,7 +44,8 @@ def evaluate(
         ``curve`` (threshold, coverage, precision), ``reliability``, ``samples``.
     """
     check_columns(table)
-    ok = np.asarray(table.column("status").to_pylist()) == "ok"
+    # Diverged rows have no readings; a settle timeout still leaves encoders to read.
+    ok = np.asarray(table.column("status").to_pylist()) != "diverged"
     table = table.filter(pa.array(ok))
     X = table_features(table, use_actuator=model.settings.use_actuator)
     X = perturb(X, noise=noise, resolution=resolution, rng=rng)

@@ -35,13 +35,14 @@ def model_meta(table: pa.Table, spec: TableSpec) -> dict[str, Any]:
 def fit_table(
     table: pa.Table, spec: TableSpec, settings: LocalizerSettings | None = None
 ) -> Localizer:
-    """Fit a localizer on the ``ok`` rows of a grasp table."""
+    """Fit a localizer on the rows of a grasp table that did not diverge."""
     check_columns(table)
     settings = settings or LocalizerSettings()
-    ok = np.asarray(table.column("status").to_pylist()) == "ok"
+    # Diverged rows have no readings; a settle timeout still leaves encoders to read.
+    ok = np.asarray(table.column("status").to_pylist()) != "diverged"
     table = table.filter(pa.array(ok))
     if table.num_rows == 0:
-        raise SimpleHandsError("table has no rows with status ok to fit on")
+        raise SimpleHandsError("table has no rows that did not diverge to fit on")
     model = Localizer(
         settings, object_symmetry(spec.objects, spec.object_overrides), model_meta(table, spec)
     )

@@ -148,6 +148,15 @@ def validate_spec(spec: TableSpec) -> None:
 
         hand_of(spec)
         objects = objects_of(spec)
+        if spec.generator == "dynamic":
+            from simplehands.sim.episode import EpisodeSpec
+
+            try:
+                EpisodeSpec(**spec.episode)
+            except TypeError as exc:
+                raise ParameterError(
+                    "episode", spec.episode, f"EpisodeSpec fields ({exc})"
+                ) from None
         if spec.scene != "bin" and sum(n for _, n in objects) != 1:
             raise ParameterError(
                 "objects", spec.objects, f"exactly one object for the {spec.scene} scene"

@@ -55,8 +55,8 @@ def pose_clusters(table: pa.Table, spec: TableSpec) -> dict[str, Any]:
     from simplehands.localize.from_table import object_symmetry
 
     held = np.asarray(table.column("n_held").to_pylist()) == 1
-    ok = np.asarray(table.column("status").to_pylist()) == "ok"
-    single = held & ok
+    read = np.asarray(table.column("status").to_pylist()) != "diverged"
+    single = held & read
     if not np.any(single):
         return {"count": 0, "classes": []}
     found = find_pose_classes(

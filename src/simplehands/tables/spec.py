@@ -82,6 +82,9 @@ class TableSpec:
         Sliding friction coefficient of every contact (0 = frictionless).
     object_overrides : dict
         Size overrides of the object, e.g. ``{"radius": 0.02}``.
+    episode : dict
+        Settings of the grasp episode (``simplehands.sim.EpisodeSpec`` fields, e.g.
+        ``{"reach_depth": 0.03}``) for the ``dynamic`` generator; empty = defaults.
     """
 
     objects: str = "sphere"
@@ -94,6 +97,7 @@ class TableSpec:
     sampler: SamplerSpec = field(default_factory=SamplerSpec)
     friction: float = 0.0
     object_overrides: dict[str, Any] = field(default_factory=dict)
+    episode: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.scene not in SCENES:
@@ -118,6 +122,7 @@ class TableSpec:
         # Frozen specs hold read-only views of their dicts' contents.
         object.__setattr__(self, "hand", dict(self.hand))
         object.__setattr__(self, "object_overrides", dict(self.object_overrides))
+        object.__setattr__(self, "episode", dict(self.episode))
 
     @property
     def n_chunks(self) -> int:
@@ -180,6 +185,7 @@ class TableSpec:
             "hand": dict,
             "friction": (int, float),
             "object_overrides": dict,
+            "episode": dict,
         }
         for key, typ in types.items():
             if key in kwargs and (

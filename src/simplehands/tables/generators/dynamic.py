@@ -22,6 +22,11 @@ from simplehands.tables.generators.common import base_row, hand_of, initial_pose
 from simplehands.tables.spec import TableSpec
 
 
+def episode_of(spec: TableSpec) -> EpisodeSpec:
+    """The episode settings of the table (defaults where the spec is silent)."""
+    return EpisodeSpec(**spec.episode)
+
+
 def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
     """One dynamic grasp-table row."""
     hand = hand_of(spec)
@@ -32,7 +37,7 @@ def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict
         scene = SceneSpec(kind="bin", objects=objects, friction=spec.friction)
         episode_rng = np.random.default_rng(bin_seed)
         row |= {"bin_seed": bin_seed, "init_pose": None, "grasp_xy_yaw": [0.0, 0.0, 0.0]}
-        outcome = run_grasp(hand, scene, rng=episode_rng, episode=EpisodeSpec())
+        outcome = run_grasp(hand, scene, rng=episode_rng, episode=episode_of(spec))
     else:
         init = initial_pose(spec, rng=rng)
         scene = SceneSpec(
@@ -43,7 +48,7 @@ def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict
             friction=spec.friction,
         )
         row |= {"init_pose": init.as_pose(math.nan), "grasp_xy_yaw": [0.0, 0.0, 0.0]}
-        outcome = run_grasp(hand, scene, rng=rng)
+        outcome = run_grasp(hand, scene, rng=rng, episode=episode_of(spec))
     n_held = outcome.n_held
     poses = outcome.object_poses
     row |= {
