@@ -39,7 +39,9 @@ def evaluate(
     dict
         ``singulation_accuracy``, ``confusion`` (3x3, rows true 0/1/2+, columns
         predicted), ``pose_class_accuracy`` (single-object grasps whose true class is
-        not flagged ambiguous), ``pose_class_accuracy_all``, ``accept_precision``,
+        not flagged ambiguous), ``pose_class_accuracy_all``, ``accept_precision``
+        (accepted grasps that are one object in the right class or within the class
+        tolerances of the true pose), ``accept_precision_class`` (right class only),
         ``coverage``, ``pose_error_mm_p50``/``p90``, ``pose_error_deg_p50``/``p90``,
         ``curve`` (threshold, coverage, precision), ``reliability``, ``samples``.
     """
@@ -55,7 +57,16 @@ def evaluate(
     pred = model.predict(X)
     thr = model.settings.threshold if threshold is None else float(threshold)
     accept = _accept(pred, thr)
-    right = (counts == 1) & (truth >= 0) & (pred.pose_class == truth)
+    class_right = (counts == 1) & (truth >= 0) & (pred.pose_class == truth)
+    # A grasp whose true pose lies just outside every training class (an unusual
+    # settle) is still localized right when the estimate is within the class
+    # tolerances of the truth; the strict class-only rate is reported too.
+    close = np.zeros(counts.size, dtype=bool)
+    sel = (counts == 1) & np.all(np.isfinite(pred.pose), axis=1) & np.all(np.isfinite(poses), 1)
+    if np.any(sel):
+        dist, ang = pose_error(pred.pose[sel], poses[sel], model.symmetry)
+        close[sel] = (dist <= model.settings.position_tol) & (ang <= model.settings.angle_tol)
+    right = class_right | close
 
     confusion = np.zeros((3, 3), dtype=np.int64)
     np.add.at(confusion, (counts, pred.count), 1)
@@ -82,6 +93,7 @@ def evaluate(
         "pose_class_accuracy_all": _mean(pred.pose_class[single] == truth[single]),
         "flagged_classes": sorted(int(c) for c in flagged),
         "accept_precision": _mean(right[accept]),
+        "accept_precision_class": _mean(class_right[accept]),
         "coverage": _mean(accept),
         "false_accepts": int(np.sum(accept & ~right)),
         "pose_error_mm_p50": _pct(err_mm, 50),
