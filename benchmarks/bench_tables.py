@@ -2,8 +2,9 @@
 
 Measured in one run, same spec, fresh folders: the ratio of 2 workers to 1 is the
 scaling a cluster build can expect per added core (each task writes its own part and
-returns only a summary); cluster start-up is left out (it is paid once per build). Also reports bytes per row on disk, for sizing a 10^6-row
-table. Run: ``python benchmarks/bench_tables.py [--samples N]``.
+returns only a summary); cluster start-up is left out (it is paid once per build).
+Also reports bytes per row on disk, for sizing a 10^6-row table.
+Run: ``python benchmarks/bench_tables.py [--samples N]``.
 """
 
 from __future__ import annotations
