@@ -20,6 +20,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "simplehands.cli.localize:localize",
         "Singulation and pose from finger encoders (Sec. 3.3).",
     ),
+    "binpick": (
+        "simplehands.cli.binpick:binpick",
+        "Bin picking: grasp, classify, retry; compare strategies (Sec. 1.1).",
+    ),
     "figures": ("simplehands.cli.figures:figures", "Reproduce the paper's Figs. 4-9."),
     "demo": ("simplehands.cli.demo:demo", "Run the main job on the default configuration."),
 }

@@ -1,0 +1,438 @@
+"""The bin-picking campaign of Sec. 1.1 and Figs. 2-3: reach, grasp, withdraw, classify, retry.
+
+For a hand and a part set, :func:`run_campaign` builds (or reuses from the cache) the
+strategy's bin grasp table, fits the localizer on it, and runs trials. A trial
+repeats attempts — the strategy's preparation, a blind grasp, withdraw, classify from
+the encoders — until the localizer accepts (one part, a recognized pose, confident)
+or the attempt budget is spent. An accepted part leaves the bin and the next trial
+starts on the bin as it is; a rejected grasp drops its parts back in.
+
+Trials run in *bins*: bin ``b`` is dropped from ``SeedSequence(seed, spawn_key=(B, b))``
+and serves as many trials as it has parts (then a new bin is dropped), so the same
+seed gives the same bins for every strategy (:func:`run_comparison` relies on it) and
+the same results however many worker processes share the bins.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from simplehands.errors import ParameterError
+from simplehands.tasks.binpick_score import decision_outcome, summarize
+from simplehands.tasks.binpick_strategy import Observation, check_strategy, plan_attempt
+from simplehands.tasks.binpick_tables import ensure_table, fit_localizer, table_spec
+
+#: First spawn-key entry of campaign bins, so that they never coincide with a grasp
+#: table's samples (keyed by ``(i,)``) of the same root seed.
+BIN_KEY = 0x62696E
+#: Fraction of the bin's volume (below the wall top) that parts may fill: about the
+#: random loose packing of convex parts, so that a drop stays inside the walls.
+PACKING = 0.5
+
+
+@dataclass(frozen=True, slots=True)
+class CampaignSpec:
+    """Everything that determines a campaign's results.
+
+    Parameters
+    ----------
+    objects : str
+        Part set, e.g. ``"cylinder:10"`` or ``"cylinder:6,prism345:3"``.
+    strategy : str
+        One of :data:`~simplehands.tasks.binpick_strategy.STRATEGIES`.
+    trials : int
+        Parts to try to pick.
+    attempts : int
+        Attempt budget per trial.
+    seed : int
+        Root seed of the bins and of every blind choice.
+    table_samples : int
+        Grasps in the strategy's training table.
+    table_seed : int
+        Root seed of the training table (independent of ``seed`` so that a cached
+        table serves every campaign seed; never the same bins as the campaign's).
+    threshold : float
+        The localizer's acceptance threshold on its calibrated confidence.
+    friction : float, optional
+        Sliding friction of the scene's contacts (``None``: the scene default).
+    hand : dict
+        The hand spec as a dict (``SimpleHandSpec.to_dict()``); empty = defaults.
+    """
+
+    objects: str = "cylinder:10"
+    strategy: str = "shake+sweep"
+    trials: int = 50
+    attempts: int = 5
+    seed: int = 1
+    table_samples: int = 300
+    table_seed: int = 0
+    threshold: float = 0.9
+    friction: float | None = None
+    hand: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        check_strategy(self.strategy)
+        for name, low in (("trials", 1), ("attempts", 1), ("seed", 0), ("table_samples", 10)):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < low:
+                raise ParameterError(f"--{name.replace('_', '-')}", v, f"an integer >= {low}")
+        if isinstance(self.table_seed, bool) or not isinstance(self.table_seed, int):
+            raise ParameterError("--table-seed", self.table_seed, "an integer >= 0")
+        if not (isinstance(self.threshold, int | float) and 0.0 <= self.threshold <= 1.0):
+            raise ParameterError("--threshold", self.threshold, "a number in [0, 1]")
+        check_bin(self.objects, self.friction)
+        object.__setattr__(self, "hand", dict(self.hand))
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def check_bin(objects: str, friction: float | None = None) -> Any:
+    """Validate a part set for the bin; returns the ``SceneSpec``.
+
+    Raises a :class:`ParameterError` for an unknown object, more parts than the bin
+    holds (their volume beyond :data:`PACKING` of the bin's, or a part wider than the
+    bin), or a friction out of range.
+    """
+    from simplehands.geometry.catalog import parse_object_counts
+    from simplehands.sim.scene import SceneSpec
+
+    parts = parse_object_counts(objects)
+    kw: dict[str, Any] = {} if friction is None else {"friction": friction}
+    scene = SceneSpec(kind="bin", objects=parts, **kw)
+    w, h = scene.bin_half_width, scene.bin_wall_height
+    capacity = PACKING * (2 * w) ** 2 * h
+    volume = sum(float(o.volume) * n for o, n in parts)
+    widest = max(2.0 * float(o.bounding_radius) for o, _ in parts)
+    if volume > capacity or widest > 2 * w:
+        raise ParameterError(
+            "--objects",
+            objects,
+            f"parts that fit the bin: {volume * 1e6:.0f} cm^3 of parts in a bin that holds "
+            f"{capacity * 1e6:.0f} cm^3 ({PACKING:g} of {2 * w * 100:g} x {2 * w * 100:g} x "
+            f"{h * 100:g} cm)",
+        )
+    return scene
+
+
+def bin_rngs(seed: int, b: int) -> tuple[np.random.Generator, np.random.Generator]:
+    """The two generators of bin ``b``: drops, and attempts (blind spots, encoder noise)."""
+    drop, act = np.random.SeedSequence(seed, spawn_key=(BIN_KEY, b)).spawn(2)
+    return np.random.default_rng(drop), np.random.default_rng(act)
+
+
+def _remaining_scene(scene: Any, removed: list[int]) -> Any:
+    """The bin scene of the parts not taken (all of them again if none is left)."""
+    kinds = [i for i, (_, n) in enumerate(scene.objects) for _ in range(n)]
+    left = [0] * len(scene.objects)
+    for k, kind in enumerate(kinds):
+        if k not in removed:
+            left[kind] += 1
+    if sum(left) == 0:
+        return scene
+    objects = tuple((o, n) for (o, _), n in zip(scene.objects, left, strict=True) if n)
+    return replace(scene, objects=objects)
+
+
+@dataclass
+class _Bin:
+    """State of one bin run (module-level so that worker processes can run it)."""
+
+    spec: CampaignSpec
+    table_path: str
+    index: int
+    first_trial: int
+    n_trials: int
+
+
+_MODELS: dict[str, Any] = {}
+
+
+def _model(path: str, threshold: float) -> Any:
+    """The fitted localizer of a table, once per process."""
+    from simplehands.localize import LocalizerSettings
+
+    key = f"{path}|{threshold!r}"
+    if key not in _MODELS:
+        _MODELS[key] = fit_localizer(Path(path), LocalizerSettings(threshold=threshold))
+    return _MODELS[key]
+
+
+def run_bin(
+    job: _Bin,
+    *,
+    on_record: Callable[[dict[str, Any]], None] | None = None,
+    recorder: Any = None,
+) -> list[dict[str, Any]]:
+    """Run one bin's trials; one record per attempt (see :func:`_record`)."""
+    from simplehands.geometry.poses import pose_error
+    from simplehands.hands.simple_hand import SimpleHandSpec
+    from simplehands.localize.localizer import assign_classes
+    from simplehands.sim.session import BinSession
+
+    spec = job.spec
+    model = _model(job.table_path, spec.threshold)
+    hand = SimpleHandSpec.from_dict(spec.hand) if spec.hand else SimpleHandSpec()
+    full = check_bin(spec.objects, spec.friction)
+    drop_rng, act_rng = bin_rngs(spec.seed, job.index)
+    session = BinSession(hand, full, recorder=recorder)
+    session.fill(rng=drop_rng)
+    records: list[dict[str, Any]] = []
+    for t in range(job.n_trials):
+        history: list[Observation] = []
+        for k in range(1, spec.attempts + 1):
+            if session.broken or session.remaining == 0:
+                # A diverged bin, or an emptied one: drop what is left (or a full bin).
+                scene = _remaining_scene(session.scene, session.removed)
+                session = BinSession(hand, scene)
+                session.fill(rng=drop_rng)
+            n_in_bin = session.remaining
+            plan = plan_attempt(spec.strategy, history, session.reach_limit, rng=act_rng)
+            att = session.attempt(plan.xy, shake=plan.shake, sweep=plan.sweep, rng=act_rng)
+            rec: dict[str, Any] = {
+                "strategy": spec.strategy,
+                "bin": job.index,
+                "trial": job.first_trial + t,
+                "attempt": k,
+                "xy": list(att.xy),
+                "shake": plan.shake,
+                "sweep": plan.sweep,
+                "status": att.status,
+                "detail": att.detail,
+                "n_in_bin": n_in_bin,
+                "n_held": att.n_held,
+                "encoders": att.encoders.tolist(),
+                "actuator": att.actuator,
+            }
+            if att.status == "diverged":
+                rec |= {"outcome": "diverged", "accept": False, "count": -1, "sim_time": att.sim_time}
+                history.append(Observation(att.xy, -1, False))
+                records.append(rec)
+                if on_record:
+                    on_record(rec)
+                continue
+            x = att.features if model.n_features == att.features.size else att.encoders
+            pred = model.predict(x[None, :])
+            p = pred.row(0)
+            true_class = -1
+            held_pose = None
+            if att.n_held == 1:
+                held_pose = att.object_poses[int(np.argmax(att.held))]
+                true_class = int(assign_classes(model, held_pose[None, :])[0])
+            outcome = decision_outcome(p["accept"], att.n_held, true_class, p["pose_class"])
+            rec |= {
+                "count": p["count"],
+                "pose_class": p["pose_class"],
+                "true_class": true_class,
+                "confidence": p["confidence"],
+                "ambiguous": p["ambiguous"],
+                "accept": p["accept"],
+                "outcome": outcome,
+            }
+            if p["accept"] and held_pose is not None and np.all(np.isfinite(pred.pose[0])):
+                d, a = pose_error(pred.pose[0], held_pose, model.symmetry)
+                rec |= {"pose_error_mm": 1e3 * float(d), "pose_error_deg": math.degrees(float(a))}
+            back = session.take(att) if p["accept"] else session.put_back()
+            rec["sim_time"] = att.sim_time + back
+            history.append(Observation(att.xy, p["count"], p["accept"]))
+            records.append(rec)
+            if on_record:
+                on_record(rec)
+            if p["accept"]:
+                break
+        if t == 0:
+            session.runner.recorder = None  # a video shows the first trial only
+    return records
+
+
+def _run_bin_job(job: _Bin) -> list[dict[str, Any]]:
+    return run_bin(job)
+
+
+def bin_jobs(spec: CampaignSpec, table_path: Path) -> list[_Bin]:
+    """The campaign's bins: as many trials each as the bin holds parts."""
+    from simplehands.geometry.catalog import parse_object_counts
+
+    per_bin = sum(n for _, n in parse_object_counts(spec.objects))
+    n_bins = -(-spec.trials // per_bin)
+    return [
+        _Bin(spec, str(table_path), b, b * per_bin, min(per_bin, spec.trials - b * per_bin))
+        for b in range(n_bins)
+    ]
+
+
+@dataclass(frozen=True, slots=True)
+class CampaignResult:
+    """A campaign's spec, attempt records and summary numbers."""
+
+    spec: CampaignSpec
+    records: tuple[dict[str, Any], ...]
+    summary: dict[str, Any]
+    table: dict[str, Any]
+    interrupted: bool = False
+    wall_seconds: float = 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "spec": self.spec.to_dict(),
+            **self.summary,
+            "table": self.table,
+            "interrupted": self.interrupted,
+            "wall_seconds": self.wall_seconds,
+        }
+
+
+def prepare_table(
+    spec: CampaignSpec,
+    cache: str | Path | None,
+    *,
+    workers: int | None = None,
+    progress: bool | None = None,
+) -> tuple[Path, dict[str, Any]]:
+    """Build or reuse the strategy's table; returns its folder and a description."""
+    tspec = table_spec(
+        spec.strategy,
+        objects=spec.objects,
+        samples=spec.table_samples,
+        seed=spec.table_seed,
+        hand=_hand_dict(spec),
+        friction=_friction(spec),
+    )
+    path, built = ensure_table(tspec, cache, workers=workers, progress=progress)
+    model = _model(str(path), spec.threshold)
+    return path, {
+        "path": str(path),
+        "digest": tspec.digest,
+        "samples": tspec.samples,
+        "built_now": built,
+        "pose_classes": model.n_classes,
+    }
+
+
+def _hand_dict(spec: CampaignSpec) -> dict[str, Any]:
+    # The full hand dict, so that a change of the hand's defaults changes the table.
+    from simplehands.hands.simple_hand import SimpleHandSpec
+
+    hand = SimpleHandSpec.from_dict(spec.hand) if spec.hand else SimpleHandSpec()
+    return hand.to_dict()
+
+
+def _friction(spec: CampaignSpec) -> float:
+    return float(check_bin(spec.objects, spec.friction).friction)
+
+
+def run_campaign(
+    spec: CampaignSpec,
+    *,
+    cache: str | Path | None = None,
+    workers: int | None = None,
+    progress: bool | None = None,
+    on_record: Callable[[dict[str, Any]], None] | None = None,
+) -> CampaignResult:
+    """Run ``spec``'s campaign (building its table first if it is not cached).
+
+    Parameters
+    ----------
+    workers : int, optional
+        Worker processes for the table build and the bins (0 or 1: this process).
+    on_record : callable, optional
+        Called with every attempt record as it is made (serial runs only).
+
+    Returns
+    -------
+    CampaignResult
+        With ``interrupted=True`` and the trials so far if Ctrl-C stopped it.
+    """
+    t0 = time.perf_counter()
+    path, table = prepare_table(spec, cache, workers=workers or 0, progress=progress)
+    jobs = bin_jobs(spec, path)
+    records: list[dict[str, Any]] = []
+    interrupted = False
+    try:
+        if workers is None or workers <= 1 or len(jobs) == 1:
+            # Records reach ``records`` as they are made, so Ctrl-C keeps them all.
+            sink = _chain(records, on_record)
+            for job in jobs:
+                run_bin(job, on_record=sink)
+        else:
+            records = _run_parallel(jobs, workers)
+    except _Partial as part:
+        records, interrupted = part.records, True
+    except KeyboardInterrupt:
+        interrupted = True
+    records.sort(key=lambda r: (r["trial"], r["attempt"]))
+    trials = len({r["trial"] for r in records}) if interrupted else spec.trials
+    return CampaignResult(
+        spec=spec,
+        records=tuple(records),
+        summary=summarize(records, trials),
+        table=table,
+        interrupted=interrupted,
+        wall_seconds=time.perf_counter() - t0,
+    )
+
+
+def _chain(
+    sink: list[dict[str, Any]], user: Callable[[dict[str, Any]], None] | None
+) -> Callable[[dict[str, Any]], None]:
+    def on(rec: dict[str, Any]) -> None:
+        sink.append(rec)
+        if user is not None:
+            user(rec)
+
+    return on
+
+
+def _run_parallel(jobs: list[_Bin], workers: int) -> list[dict[str, Any]]:
+    import multiprocessing
+
+    records: list[dict[str, Any]] = []
+    ctx = multiprocessing.get_context("spawn")  # MuJoCo and threads do not fork well
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        futures = [pool.submit(_run_bin_job, job) for job in jobs]
+        try:
+            for f in futures:
+                records.extend(f.result())
+        except KeyboardInterrupt:
+            for f in futures:
+                f.cancel()
+            for f in futures:
+                if f.done() and not f.cancelled() and f.exception() is None:
+                    records.extend(f.result())
+            raise _Partial(records) from None
+    return records
+
+
+class _Partial(KeyboardInterrupt):
+    def __init__(self, records: list[dict[str, Any]]) -> None:
+        super().__init__()
+        self.records = records
+
+
+def run_comparison(
+    spec: CampaignSpec,
+    strategies: tuple[str, ...],
+    *,
+    cache: str | Path | None = None,
+    workers: int | None = None,
+    progress: bool | None = None,
+) -> dict[str, CampaignResult]:
+    """Run ``spec`` once per strategy on the same bins (same seeds), side by side."""
+    out: dict[str, CampaignResult] = {}
+    for s in strategies:
+        res = run_campaign(
+            replace(spec, strategy=s), cache=cache, workers=workers, progress=progress
+        )
+        out[s] = res
+        if res.interrupted:
+            break
+    return out
+

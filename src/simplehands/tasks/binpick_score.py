@@ -1,0 +1,117 @@
+"""Scoring bin-picking decisions against the simulator's truth, and the campaign's numbers.
+
+The simulation knows what the hand really holds, so every accept/reject decision of
+the localizer is one of four outcomes:
+
+``true_accept``
+    Accepted, exactly one part held, and the predicted pose class is its true class.
+``false_accept``
+    Accepted, but the count or the pose class is wrong (or the pose is none we know).
+``correct_reject``
+    Rejected a grasp that was not one part in a recognized pose.
+``false_reject``
+    Rejected one part in a recognized pose.
+
+A diverged attempt has no reading and no decision: it is a failed attempt, counted
+as ``diverged``. Success per attempt is true accepts over all attempts, with a Wilson
+score interval (Wilson 1927), which, unlike the normal approximation, stays inside
+[0, 1] and is honest at small counts and at rates near 0 or 1.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+#: Decision outcomes, and the status of an attempt without a decision.
+OUTCOMES = ("true_accept", "false_accept", "correct_reject", "false_reject", "diverged")
+
+#: Two-sided 95 % normal quantile.
+Z95 = 1.959963984540054
+
+
+def decision_outcome(accept: bool, n_held: int, true_class: int, predicted_class: int) -> str:
+    """Which of the four outcomes a decision is (see the module docstring)."""
+    pickable = n_held == 1 and true_class >= 0
+    if accept:
+        return "true_accept" if pickable and predicted_class == true_class else "false_accept"
+    return "false_reject" if pickable else "correct_reject"
+
+
+def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion.
+
+    Returns ``(0, 1)`` for ``trials == 0`` (nothing is known).
+    """
+    if trials <= 0:
+        return (0.0, 1.0)
+    p = successes / trials
+    z2 = z * z
+    denom = 1.0 + z2 / trials
+    centre = (p + z2 / (2 * trials)) / denom
+    half = z * math.sqrt(p * (1 - p) / trials + z2 / (4 * trials * trials)) / denom
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def _ratio(a: float, b: float) -> float | None:
+    return a / b if b else None
+
+
+def summarize(records: Iterable[Mapping[str, Any]], trials: int) -> dict[str, Any]:
+    """The campaign's numbers from its attempt records.
+
+    Parameters
+    ----------
+    records : iterable of mapping
+        One per attempt, with ``outcome``, ``sim_time`` (s), ``trial``,
+        ``attempt`` (1-based within its trial) and, for accepted single parts,
+        ``pose_error_mm`` / ``pose_error_deg``.
+    trials : int
+        Trials run (a trial may end without any accept).
+    """
+    recs = list(records)
+    counts = {o: sum(1 for r in recs if r["outcome"] == o) for o in OUTCOMES}
+    attempts = len(recs)
+    successes = counts["true_accept"]
+    accepts = successes + counts["false_accept"]
+    sim_seconds = sum(float(r["sim_time"]) for r in recs)
+    low, high = wilson_interval(successes, attempts)
+    mm = sorted(r["pose_error_mm"] for r in recs if r.get("pose_error_mm") is not None)
+    deg = sorted(r["pose_error_deg"] for r in recs if r.get("pose_error_deg") is not None)
+    # Success against attempt number: of the trials that reached attempt k, how many
+    # succeeded at it (the retry curve of the report).
+    by_k: dict[int, list[int]] = {}
+    for r in recs:
+        by_k.setdefault(int(r["attempt"]), [0, 0])
+        by_k[int(r["attempt"])][0] += 1
+        by_k[int(r["attempt"])][1] += r["outcome"] == "true_accept"
+    trials_done = len({r["trial"] for r in recs if r["outcome"] == "true_accept"})
+    return {
+        "trials": trials,
+        "attempts": attempts,
+        "successes": successes,
+        "accepts": accepts,
+        "success_per_attempt": _ratio(successes, attempts),
+        "ci95": [low, high],
+        "false_accept_rate": _ratio(counts["false_accept"], accepts),
+        "trial_success_rate": _ratio(trials_done, trials),
+        "attempts_per_success": _ratio(attempts, successes),
+        "sim_seconds": sim_seconds,
+        "sim_seconds_per_success": _ratio(sim_seconds, successes),
+        "outcomes": counts,
+        "pose_error_mm_median": _median(mm),
+        "pose_error_deg_median": _median(deg),
+        "pose_error_mm_max": mm[-1] if mm else None,
+        "pose_error_deg_max": deg[-1] if deg else None,
+        "success_by_attempt": {
+            str(k): {"attempts": v[0], "successes": v[1]} for k, v in sorted(by_k.items())
+        },
+    }
+
+
+def _median(v: list[float]) -> float | None:
+    if not v:
+        return None
+    n = len(v)
+    return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])

@@ -1,0 +1,165 @@
+"""Bin-picking strategies: what to do before each blind grasp, and where to grasp.
+
+Sec. 1.1 of the paper tried "shaking the bin, and sweeping the bin with the fingers,
+preparatory to the grasping operation"; both helped and together brought the
+success rate "close to 50%". The four paper strategies are those combinations, each
+grasping blindly:
+
+``plain``
+    No preparation; grasp at a uniformly random spot the open hand fits.
+``shake``
+    Shake the bin, then grasp at a random spot.
+``sweep``
+    Sweep the parts into a heap against the -x wall, grasp over the heap (Fig. 3).
+``shake+sweep``
+    Both, in that order.
+
+Beyond the paper, ``adaptive`` lets the outcome of the previous attempt — as the
+*localizer* saw it from the encoders, never the simulator's truth — choose the next
+preparation and location ("a variety of motion and perceptual strategies", Sec. 1.1):
+
+* first attempt of a trial, or the last grasp was empty: shake and sweep, grasp over
+  the heap at the spot farthest from the earlier empty grasps;
+* the last grasp held two or more: shake only (spread the heap), grasp there again;
+* the last grasp held one part in an unrecognized or doubtful pose: no preparation,
+  grasp again where it was (the rejected part was just dropped right there).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from simplehands.errors import ParameterError
+
+#: The paper's strategies, then ours.
+PAPER_STRATEGIES = ("plain", "shake", "sweep", "shake+sweep")
+STRATEGIES = (*PAPER_STRATEGIES, "adaptive")
+
+#: Candidate spots along the heap the adaptive strategy chooses from.
+HEAP_CANDIDATES = 9
+
+
+@dataclass(frozen=True, slots=True)
+class Observation:
+    """What the hand knew after an attempt (no simulator truth).
+
+    Attributes
+    ----------
+    xy : (2,) float, m
+        Where it grasped.
+    count : int
+        The localizer's count: 0, 1 or 2 (two or more); -1 if the attempt diverged.
+    accepted : bool
+    """
+
+    xy: tuple[float, float]
+    count: int
+    accepted: bool
+
+
+@dataclass(frozen=True, slots=True)
+class Plan:
+    """The next attempt: preparation and where to grasp (world xy, m)."""
+
+    shake: bool
+    sweep: bool
+    xy: tuple[float, float]
+
+
+def check_strategy(name: str) -> str:
+    """Return ``name`` if it is a strategy, else raise naming the valid ones."""
+    if name not in STRATEGIES:
+        raise ParameterError("--strategy", name, f"one of {', '.join(STRATEGIES)}")
+    return name
+
+
+def parse_compare(text: str) -> tuple[str, ...]:
+    """``"plain,shake"`` or ``"all"`` -> strategy names, validated, order kept."""
+    if text.strip() == "all":
+        return STRATEGIES
+    names = tuple(s.strip() for s in text.split(",") if s.strip())
+    if not names:
+        raise ParameterError("--compare", text, f"'all' or a list of {', '.join(STRATEGIES)}")
+    for n in names:
+        if n not in STRATEGIES:
+            raise ParameterError("--compare", n, f"'all' or a list of {', '.join(STRATEGIES)}")
+    if len(set(names)) != len(names):
+        raise ParameterError("--compare", text, "each strategy at most once")
+    return names
+
+
+def _random_spot(limit: float, rng: np.random.Generator) -> tuple[float, float]:
+    x, y = rng.uniform(-limit, limit, size=2)
+    return (float(x), float(y))
+
+
+def _heap_spot(limit: float, rng: np.random.Generator) -> tuple[float, float]:
+    # The sweep ends over the heap at x = -limit (sim.prep.sweep_bin); the heap runs
+    # along the wall, so only y is blind.
+    return (-limit, float(rng.uniform(-limit, limit)))
+
+
+def plan_attempt(
+    strategy: str,
+    history: list[Observation],
+    limit: float,
+    *,
+    rng: np.random.Generator,
+) -> Plan:
+    """The next attempt of ``strategy`` given this trial's earlier observations.
+
+    Parameters
+    ----------
+    strategy : str
+        One of :data:`STRATEGIES`.
+    history : list of Observation
+        Earlier attempts of the current trial, oldest first.
+    limit : float, m
+        The hand fits anywhere in ``[-limit, limit]^2`` (bin centre at the origin).
+    rng : numpy.random.Generator
+        Blind spots are random.
+    """
+    check_strategy(strategy)
+    if strategy == "plain":
+        return Plan(False, False, _random_spot(limit, rng))
+    if strategy == "shake":
+        return Plan(True, False, _random_spot(limit, rng))
+    if strategy == "sweep":
+        return Plan(False, True, _heap_spot(limit, rng))
+    if strategy == "shake+sweep":
+        return Plan(True, True, _heap_spot(limit, rng))
+    return _adaptive(history, limit, rng)
+
+
+def _adaptive(history: list[Observation], limit: float, rng: np.random.Generator) -> Plan:
+    last = history[-1] if history else None
+    if last is not None and last.count == 2:
+        return Plan(True, False, last.xy)
+    if last is not None and last.count == 1:
+        return Plan(False, False, last.xy)
+    # Empty, diverged or first: heap up and aim away from the empty grasps on the heap.
+    ys = np.linspace(-limit, limit, HEAP_CANDIDATES)
+    empty = np.array([o.xy[1] for o in history if o.count == 0])
+    if empty.size == 0:
+        return Plan(True, True, _heap_spot(limit, rng))
+    gap = np.min(np.abs(ys[:, None] - empty[None, :]), axis=1)
+    best = np.flatnonzero(gap >= gap.max() - 1e-12)
+    return Plan(True, True, (-limit, float(ys[rng.choice(best)])))
+
+
+def table_plan(strategy: str, limit: float, *, rng: np.random.Generator) -> Plan:
+    """The preparation and spot of one training grasp for ``strategy``'s localizer.
+
+    The localizer must learn from grasps made as the strategy makes them (the same
+    preparation). For ``adaptive``, which mixes three kinds of attempts, each training
+    grasp draws one of them with equal weight.
+    """
+    check_strategy(strategy)
+    if strategy != "adaptive":
+        return plan_attempt(strategy, [], limit, rng=rng)
+    kind = int(rng.integers(3))
+    if kind == 0:
+        return Plan(True, True, _heap_spot(limit, rng))
+    return Plan(kind == 1, False, _random_spot(limit, rng))

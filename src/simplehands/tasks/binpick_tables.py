@@ -1,0 +1,179 @@
+"""The grasp tables a bin-picking localizer learns from, built once and cached.
+
+The localizer must learn from grasps in clutter made the way the strategy makes them
+(issue 6): each strategy's table is a ``dynamic``-style bin table whose every sample
+drops a fresh bin and makes one attempt with the strategy's own preparation and
+grasp spot (:func:`~simplehands.tasks.binpick_strategy.table_plan`). These are
+custom table generators (``TableSpec.generator = "simplehands.tasks.binpick_tables:
+shake_sweep"``), so the Parquet storage, the Dask build, resume and the metadata are
+the table layer's own.
+
+Tables are cached under ``<cache>/<spec digest>-<code digest>``: the spec digest
+covers everything in the spec, and the code digest (a hash of the simulation and hand
+sources) makes a retuned hand or episode build a new table instead of reusing a stale
+one.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from simplehands.tables.generators.common import base_row, hand_of, objects_of
+from simplehands.tables.spec import TableSpec
+from simplehands.tasks.binpick_strategy import STRATEGIES, check_strategy, table_plan
+
+#: Generator function name of each strategy (module attributes below).
+GENERATOR_OF = {s: s.replace("+", "_") for s in STRATEGIES}
+
+
+def default_cache() -> Path:
+    """``$XDG_CACHE_HOME/simplehands/tables`` (``~/.cache/...`` by default)."""
+    root = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(root) / "simplehands" / "tables"
+
+
+@functools.lru_cache(maxsize=1)
+def code_digest() -> str:
+    """SHA-256 (12 hex chars) of the sources that decide a simulated grasp."""
+    import simplehands
+
+    root = Path(simplehands.__file__).parent
+    h = hashlib.sha256(simplehands.__version__.encode())
+    for sub in ("hands", "sim", "geometry", "tasks"):
+        for p in sorted((root / sub).glob("*.py")):
+            h.update(p.name.encode())
+            h.update(p.read_bytes())
+    return h.hexdigest()[:12]
+
+
+def table_spec(
+    strategy: str,
+    *,
+    objects: str,
+    samples: int,
+    seed: int,
+    hand: dict[str, Any],
+    friction: float,
+    chunk_size: int = 20,
+) -> TableSpec:
+    """The spec of ``strategy``'s bin table (``samples`` first attempts on fresh bins)."""
+    check_strategy(strategy)
+    return TableSpec(
+        objects=objects,
+        scene="bin",
+        generator=f"simplehands.tasks.binpick_tables:{GENERATOR_OF[strategy]}",
+        samples=samples,
+        seed=seed,
+        chunk_size=chunk_size,
+        hand=hand,
+        friction=friction,
+    )
+
+
+def table_dir(spec: TableSpec, cache: str | Path | None) -> Path:
+    """Where ``spec``'s table is cached."""
+    root = Path(cache) if cache is not None else default_cache()
+    return root / f"{spec.digest}-{code_digest()}"
+
+
+def ensure_table(
+    spec: TableSpec,
+    cache: str | Path | None,
+    *,
+    workers: int | None,
+    progress: bool | None = None,
+) -> tuple[Path, bool]:
+    """Build ``spec``'s table into the cache unless it is there (a partial one is resumed).
+
+    Returns
+    -------
+    path : Path
+        The table folder.
+    built : bool
+        Whether any part was built now.
+    """
+    from simplehands.tables.build import build_table
+
+    out = table_dir(spec, cache)
+    report = build_table(spec, out, workers=workers, resume=True, progress=progress)
+    return out, report.chunks_built > 0
+
+
+def fit_localizer(path: Path, settings: Any = None) -> Any:
+    """Fit a :class:`~simplehands.localize.Localizer` on the table at ``path``."""
+    from simplehands.localize.from_table import fit_table
+    from simplehands.tables.storage import load
+
+    table, spec = load(path)
+    return fit_table(table, spec, settings)
+
+
+# ------------------------------------------------------------------ generators
+def _sample(strategy: str, spec: TableSpec, sample_id: int, rng: np.random.Generator) -> dict[str, Any]:
+    """One training grasp: a fresh bin, the strategy's preparation and spot, one attempt."""
+    from simplehands.sim.scene import SceneSpec
+    from simplehands.sim.session import BinSession
+
+    hand = hand_of(spec)
+    row = base_row(spec, hand)
+    scene = SceneSpec(kind="bin", objects=objects_of(spec), friction=spec.friction)
+    bin_seed = int(rng.integers(0, 2**31 - 1))
+    session = BinSession(hand, scene)
+    episode_rng = np.random.default_rng(bin_seed)
+    ok = session.fill(rng=episode_rng)
+    plan = table_plan(strategy, session.reach_limit, rng=rng)
+    att = session.attempt(plan.xy, shake=plan.shake, sweep=plan.sweep, rng=episode_rng)
+    status = att.status if ok else "diverged"
+    n_held = att.n_held
+    poses = att.object_poses
+    single = int(np.argmax(att.held)) if n_held == 1 else -1
+    row |= {
+        "bin_seed": bin_seed,
+        "init_pose": None,
+        "grasp_xy_yaw": [att.xy[0], att.xy[1], 0.0],
+        "encoders": [float(v) for v in att.encoders],
+        "actuator": None if math.isnan(att.actuator) else float(att.actuator),
+        "final_poses": [[float(v) for v in p] for p in poses],
+        "held": [bool(h) for h in att.held],
+        "n_held": n_held,
+        "final_pose": [float(v) for v in poses[single]] if single >= 0 else None,
+        "contacts": [],
+        "success": n_held == 1,
+        "energy": None,
+        "status": status,
+        "steps": int(att.steps),
+        "sim_time": float(att.sim_time),
+    }
+    return row
+
+
+def plain(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
+    """Table generator: ``plain`` strategy grasps."""
+    return _sample("plain", spec, sample_id, rng)
+
+
+def shake(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
+    """Table generator: ``shake`` strategy grasps."""
+    return _sample("shake", spec, sample_id, rng)
+
+
+def sweep(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
+    """Table generator: ``sweep`` strategy grasps."""
+    return _sample("sweep", spec, sample_id, rng)
+
+
+def shake_sweep(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
+    """Table generator: ``shake+sweep`` strategy grasps."""
+    return _sample("shake+sweep", spec, sample_id, rng)
+
+
+def adaptive(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
+    """Table generator: the ``adaptive`` strategy's mix of attempts."""
+    return _sample("adaptive", spec, sample_id, rng)
