@@ -124,7 +124,9 @@ def _result(results: dict[str, Any], compare: bool) -> dict[str, Any]:
     return common | {"strategy": first.spec.strategy} | one(first)
 
 
-def _save(results: dict[str, Any], report: Path | None, interrupted: bool, *, video: bool) -> Path | None:
+def _save(
+    results: dict[str, Any], report: Path | None, interrupted: bool, *, video: bool
+) -> Path | None:
     """Write the report where asked; after Ctrl-C without ``--report``, results.json here."""
     from simplehands.tasks.binpick_report import write_report
 

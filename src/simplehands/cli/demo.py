@@ -1,15 +1,25 @@
 """``simplehands demo``: the main job on the default configuration.
 
-Until the bin-picking campaign exists this is the Section-2 reproduction.
+The paper's Section 2 figures (about 15 s), then the bin-picking comparison of
+Sec. 1.1 — every strategy on the same bins of cylinders — with its HTML report. The
+default sizes keep a first run (tables built, on two cores) under five minutes; later
+runs reuse the cached tables.
 """
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import click
 
-from simplehands.cli.output import json_option
+from simplehands.cli.output import emit, json_option
+
+#: The demo's comparison (small enough for five minutes on two cores).
+DEMO_OBJECTS = "cylinder:10"
+DEMO_TRIALS = 20
+DEMO_ATTEMPTS = 4
+DEMO_TABLE_SAMPLES = 120
 
 
 @click.command()
@@ -21,10 +31,59 @@ from simplehands.cli.output import json_option
     show_default=True,
     help="Folder for the outputs.",
 )
+@click.option("--workers", type=int, default=2, show_default=True, help="Worker processes.")
+@click.option(
+    "--cache",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=None,
+    help="Table cache folder (default ~/.cache/simplehands/tables).",
+)
+@click.option("--no-binpick", is_flag=True, help="Only the Section-2 figures.")
 @json_option
-@click.pass_context
-def demo(ctx: click.Context, out_dir: Path, as_json: bool) -> None:
-    """Reproduce the paper's Section 2 into OUT and print the summary."""
-    from simplehands.cli.figures import figures
+def demo(out_dir: Path, workers: int, cache: Path | None, no_binpick: bool, as_json: bool) -> None:
+    """Reproduce Section 2 into OUT, then compare the bin-picking strategies (OUT/binpick)."""
+    if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
+        os.environ["MUJOCO_GL"] = "egl"
+    import time
 
-    ctx.invoke(figures, out_dir=out_dir, as_json=as_json)
+    from simplehands.cli.figures import _summary_text
+    from simplehands.errors import ParameterError
+    from simplehands.tasks.section2 import reproduce_all
+
+    if workers < 0:
+        raise ParameterError("--workers", workers, "an integer >= 0")
+    t0 = time.perf_counter()
+    summary = reproduce_all(out_dir)
+    text = [_summary_text(summary, out_dir)]
+    result: dict[str, object] = {"section2": summary, "section2_seconds": time.perf_counter() - t0}
+    if not no_binpick:
+        from simplehands.tasks.binpick import CampaignSpec, run_comparison
+        from simplehands.tasks.binpick_report import format_table, results_table, write_report
+        from simplehands.tasks.binpick_strategy import STRATEGIES
+
+        spec = CampaignSpec(
+            objects=DEMO_OBJECTS,
+            trials=DEMO_TRIALS,
+            attempts=DEMO_ATTEMPTS,
+            table_samples=DEMO_TABLE_SAMPLES,
+        )
+        t1 = time.perf_counter()
+        results = run_comparison(
+            spec, STRATEGIES, cache=cache, workers=workers, progress=not as_json
+        )
+        report = write_report(
+            results,
+            out_dir / "binpick",
+            header=f"simplehands demo: {spec.objects}, {spec.trials} trials, budget "
+            f"{spec.attempts} attempts, seed {spec.seed}, tables of {spec.table_samples}",
+        )
+        result["binpick"] = {name: r.summary for name, r in results.items()}
+        result["binpick_report"] = str(report)
+        result["binpick_seconds"] = time.perf_counter() - t1
+        text += [
+            f"bin picking: {spec.objects}, {spec.trials} trials a strategy, budget "
+            f"{spec.attempts} attempts, seed {spec.seed}",
+            format_table(results_table(results)),
+            f"report: {report}",
+        ]
+    emit(result, as_json, summary="\n".join(text))

@@ -70,9 +70,7 @@ def plot_decisions(
     for name, color in OUTCOME_COLORS.items():
         sel = np.asarray(outcomes) == name
         if np.any(sel):
-            ax.scatter(
-                enc[sel, 0], enc[sel, j], s=14, color=color, label=f"{name} ({sel.sum()})"
-            )
+            ax.scatter(enc[sel, 0], enc[sel, j], s=14, color=color, label=f"{name} ({sel.sum()})")
     ax.set_xlabel("finger 0 encoder (rad)")
     ax.set_ylabel(f"finger {j} encoder (rad)")
     if len(outcomes):

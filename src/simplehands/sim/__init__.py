@@ -32,6 +32,6 @@ __all__ = [
     "reach",
     "release",
     "run_grasp",
-    "withdraw",
     "scene_mjcf",
+    "withdraw",
 ]

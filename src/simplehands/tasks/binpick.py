@@ -185,6 +185,7 @@ def run_bin(
     drop_rng, act_rng = bin_rngs(spec.seed, job.index)
     session = BinSession(hand, full, recorder=recorder)
     session.fill(rng=drop_rng)
+    state = bin_state(session)
     records: list[dict[str, Any]] = []
     for t in range(job.n_trials):
         history: list[Observation] = []
@@ -194,6 +195,7 @@ def run_bin(
                 scene = _remaining_scene(session.scene, session.removed)
                 session = BinSession(hand, scene)
                 session.fill(rng=drop_rng)
+                state = bin_state(session)
             n_in_bin = session.remaining
             plan = plan_attempt(spec.strategy, history, session.reach_limit, rng=act_rng)
             att = session.attempt(plan.xy, shake=plan.shake, sweep=plan.sweep, rng=act_rng)
@@ -207,13 +209,19 @@ def run_bin(
                 "sweep": plan.sweep,
                 "status": att.status,
                 "detail": att.detail,
+                "bin_state": state,
                 "n_in_bin": n_in_bin,
                 "n_held": att.n_held,
                 "encoders": att.encoders.tolist(),
                 "actuator": att.actuator,
             }
             if att.status == "diverged":
-                rec |= {"outcome": "diverged", "accept": False, "count": -1, "sim_time": att.sim_time}
+                rec |= {
+                    "outcome": "diverged",
+                    "accept": False,
+                    "count": -1,
+                    "sim_time": att.sim_time,
+                }
                 history.append(Observation(att.xy, -1, False))
                 records.append(rec)
                 if on_record:
@@ -251,6 +259,14 @@ def run_bin(
         if t == 0:
             session.runner.recorder = None  # a video shows the first trial only
     return records
+
+
+def bin_state(session: Any) -> str:
+    """Digest (12 hex chars) of the parts' poses after a drop: equal digests, equal bins."""
+    import hashlib
+
+    poses = np.round(session.physics.object_positions(), 9)
+    return hashlib.sha256(poses.tobytes()).hexdigest()[:12]
 
 
 def _run_bin_job(job: _Bin) -> list[dict[str, Any]]:
@@ -435,4 +451,3 @@ def run_comparison(
         if res.interrupted:
             break
     return out
-

@@ -59,7 +59,10 @@ def format_table(rows: list[list[str]]) -> str:
     """Plain-text table with aligned columns."""
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     return "\n".join(
-        "  ".join(c.ljust(w) if i == 0 else c.rjust(w) for i, (c, w) in enumerate(zip(r, widths, strict=True)))
+        "  ".join(
+            c.ljust(w) if i == 0 else c.rjust(w)
+            for i, (c, w) in enumerate(zip(r, widths, strict=True))
+        )
         for r in rows
     )
 
@@ -86,12 +89,18 @@ def _png(fig: Any) -> str:
     return base64.b64encode(buf.getvalue()).decode()
 
 
-def record_video(res: CampaignResult, table_path: str, path: Path) -> Path | None:
+#: Frames per simulated second of the trial video (a trial lasts 5-30 s).
+VIDEO_FPS = 15.0
+
+
+def record_video(
+    res: CampaignResult, table_path: str, path: Path, fps: float = VIDEO_FPS
+) -> Path | None:
     """Re-simulate the campaign's first trial (same seeds, same trial) into an MP4."""
     from simplehands.sim.render import FrameRecorder
 
     job = replace(bin_jobs(res.spec, Path(table_path))[0], n_trials=1)
-    rec = FrameRecorder(width=320, height=240, fps=20.0)
+    rec = FrameRecorder(width=320, height=240, fps=fps)
     try:
         run_bin(job, recorder=rec)
         return rec.write_video(path)
@@ -138,7 +147,7 @@ def write_report(
         else:
             if made is not None:
                 video_html = (
-                    f'<h2>The first trial ({html.escape(first.spec.strategy)})</h2>'
+                    f"<h2>The first trial ({html.escape(first.spec.strategy)})</h2>"
                     '<video src="trial.mp4" controls width="480"></video>'
                     '<p><a href="trial.mp4">trial.mp4</a></p>'
                 )

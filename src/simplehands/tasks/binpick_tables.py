@@ -116,7 +116,9 @@ def fit_localizer(path: Path, settings: Any = None) -> Any:
 
 
 # ------------------------------------------------------------------ generators
-def _sample(strategy: str, spec: TableSpec, sample_id: int, rng: np.random.Generator) -> dict[str, Any]:
+def _sample(
+    strategy: str, spec: TableSpec, sample_id: int, rng: np.random.Generator
+) -> dict[str, Any]:
     """One training grasp: a fresh bin, the strategy's preparation and spot, one attempt."""
     from simplehands.sim.scene import SceneSpec
     from simplehands.sim.session import BinSession

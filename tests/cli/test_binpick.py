@@ -1,0 +1,91 @@
+"""``simplehands binpick`` and ``demo``: JSON keys, the report, one-line errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from simplehands.cli.main import cli, main
+
+TINY = ("--objects", "cylinder:3", "--trials", "3", "--attempts", "2", "--table-samples", "10")
+KEYS = {
+    "success_per_attempt",
+    "ci95",
+    "false_accept_rate",
+    "attempts",
+    "successes",
+    "attempts_per_success",
+    "sim_seconds_per_success",
+}
+
+
+@pytest.fixture(scope="session")
+def cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    # Shared with tests/tasks/test_binpick.py: the same tiny tables are built once.
+    return tmp_path_factory.getbasetemp() / "binpick-cache"
+
+
+def invoke(*args: str) -> tuple[int, str]:
+    result = CliRunner().invoke(cli, list(args))
+    return result.exit_code, result.output
+
+
+def test_json_has_the_results_of_one_strategy(cache: Path) -> None:
+    code, out = invoke("binpick", *TINY, "--strategy", "plain", "--cache", str(cache), "--json")
+    assert code == 0, out
+    doc = json.loads(out)
+    assert set(doc) >= KEYS and doc["strategy"] == "plain"
+    assert len(doc["ci95"]) == 2 and doc["ci95"][0] <= doc["ci95"][1]
+    assert doc["attempts"] >= 3
+
+
+def test_compare_reports_every_strategy_and_writes_the_report(cache: Path, tmp_path: Path) -> None:
+    rep = tmp_path / "rep"
+    # One attempt a trial keeps the video of the first trial short (rendering is slow).
+    code, out = invoke(
+        "binpick", *TINY, "--attempts", "1", "--compare", "plain,shake", "--cache", str(cache),
+        "--report", str(rep), "--json",
+    )  # fmt: skip
+    assert code == 0, out
+    doc = json.loads(out)
+    assert set(doc["strategies"]) == {"plain", "shake"}
+    for s in doc["strategies"].values():
+        assert set(s) >= KEYS
+    page = (rep / "report.html").read_text()
+    assert "<table>" in page and "data:image/png;base64," in page
+    assert (rep / "trial.mp4").stat().st_size > 0 and 'src="trial.mp4"' in page
+    results = json.loads((rep / "results.json").read_text())
+    assert len(results["plain"]["records"]) == doc["strategies"]["plain"]["attempts"]
+
+
+def test_the_readable_summary_is_a_table(cache: Path) -> None:
+    code, out = invoke("binpick", *TINY, "--strategy", "plain", "--cache", str(cache))
+    assert code == 0, out
+    assert "success / attempt" in out and "95% CI (Wilson)" in out
+    assert any(line.startswith("plain ") for line in out.splitlines())
+
+
+@pytest.mark.parametrize(
+    ("args", "names"),
+    [
+        (("--objects", "teapot:3"), "object="),
+        (("--strategy", "jiggle"), "--strategy="),
+        (("--compare", "plain,jiggle"), "--compare="),
+        (("--objects", "sphere:30"), "--objects="),
+        (("--objects", "cylinder:100"), "objects="),
+        (("--attempts", "0"), "--attempts="),
+        (("--workers", "-1"), "--workers="),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(
+    args: tuple[str, ...], names: str, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    with pytest.raises(SystemExit) as info:
+        main(["binpick", *args, "--cache", str(tmp_path / "c")])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and names in err
+    assert not (tmp_path / "c").exists()  # refused before any work

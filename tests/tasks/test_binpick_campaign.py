@@ -1,0 +1,147 @@
+"""Bin-picking campaigns end to end on tiny bins and tables (real MuJoCo, seconds)."""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from simplehands.errors import ParameterError
+from simplehands.tasks import binpick as bp
+from simplehands.tasks.binpick import CampaignSpec, run_campaign, run_comparison
+from simplehands.tasks.binpick_score import decision_outcome
+
+#: A tiny campaign: 3 parts, 3 trials, 2 attempts each; a 10-grasp table a strategy.
+TINY = CampaignSpec(objects="cylinder:3", strategy="plain", trials=3, attempts=2, table_samples=10)
+
+
+@pytest.fixture(scope="session")
+def cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    # One cache for every binpick test module: each table is built once per run.
+    return tmp_path_factory.getbasetemp() / "binpick-cache"
+
+
+@pytest.fixture(scope="module")
+def tiny(cache: Path) -> bp.CampaignResult:
+    return run_campaign(TINY, cache=cache, workers=0, progress=False)
+
+
+def test_a_short_campaign_runs_end_to_end(tiny: bp.CampaignResult) -> None:
+    s = tiny.summary
+    assert s["trials"] == TINY.trials
+    assert s["attempts"] == len(tiny.records) >= TINY.trials
+    assert sum(s["outcomes"].values()) == s["attempts"]
+    assert tiny.table["samples"] == 10 and Path(tiny.table["path"]).is_dir()
+    for trial in range(TINY.trials):
+        recs = [r for r in tiny.records if r["trial"] == trial]
+        # Attempts 1..k within the budget, and a trial ends at its first accept.
+        assert [r["attempt"] for r in recs] == list(range(1, len(recs) + 1))
+        assert len(recs) <= TINY.attempts
+        assert not any(r["accept"] for r in recs[:-1])
+        if len(recs) < TINY.attempts:
+            assert recs[-1]["accept"]
+
+
+def test_accounting_matches_the_ground_truth(tiny: bp.CampaignResult) -> None:
+    """Every outcome agrees with the simulator's truth, and parts leave the bin
+    exactly when a grasp holding them is accepted."""
+    recs = tiny.records
+    for r in recs:
+        if r["status"] == "diverged":
+            assert r["outcome"] == "diverged"
+            continue
+        one_known = r["n_held"] == 1 and r["true_class"] >= 0
+        if r["accept"]:
+            right = one_known and r["pose_class"] == r["true_class"]
+            assert r["outcome"] == ("true_accept" if right else "false_accept")
+        else:
+            assert r["outcome"] == ("false_reject" if one_known else "correct_reject")
+        assert r["outcome"] == decision_outcome(
+            r["accept"], r["n_held"], r["true_class"], r["pose_class"]
+        )
+    for a, b in itertools.pairwise(recs):
+        if a["bin"] == b["bin"] and a["bin_state"] == b["bin_state"]:
+            taken = a["n_held"] if a["accept"] else 0
+            assert b["n_in_bin"] == a["n_in_bin"] - taken
+
+
+def test_same_seed_same_results(tiny: bp.CampaignResult, cache: Path) -> None:
+    again = run_campaign(TINY, cache=cache, workers=0, progress=False)
+    assert again.records == tiny.records
+    assert again.summary == tiny.summary
+    assert not again.table["built_now"]  # the cached table was reused
+
+
+def test_the_comparison_uses_identical_bins(cache: Path) -> None:
+    spec = replace(TINY, trials=6)  # two bins of three
+    res = run_comparison(spec, ("plain", "shake"), cache=cache, workers=0, progress=False)
+    first = {
+        name: {r["bin"]: r["bin_state"] for r in reversed(r_.records)} for name, r_ in res.items()
+    }
+    assert first["plain"] == first["shake"]
+    assert len(set(first["plain"].values())) == 2  # and the two bins differ
+    assert res["plain"].summary["attempts"] > 0 and res["shake"].summary["attempts"] > 0
+
+
+def test_a_diverged_attempt_is_a_failed_attempt(
+    cache: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import simplehands.sim.session as session
+    from simplehands.sim.runner import Diverged
+
+    real = session.reach
+    calls = {"n": 0}
+
+    def flaky(*args: object, **kw: object) -> None:
+        calls["n"] += 1
+        if calls["n"] == 1:
+            raise Diverged("injected")
+        real(*args, **kw)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(session, "reach", flaky)
+    res = run_campaign(replace(TINY, trials=1), cache=cache, workers=0, progress=False)
+    first = res.records[0]
+    assert first["outcome"] == "diverged" and "injected" in first["detail"]
+    assert res.summary["outcomes"]["diverged"] == 1
+    assert len(res.records) == 2  # the trial went on, on a fresh bin of the same parts
+    assert res.records[1]["status"] != "diverged"
+
+
+def test_ctrl_c_keeps_the_results_so_far(cache: Path) -> None:
+    seen: list[dict[str, object]] = []
+
+    def stop_after_two(rec: dict[str, object]) -> None:
+        seen.append(rec)
+        if len(seen) == 2:
+            raise KeyboardInterrupt
+
+    res = run_campaign(TINY, cache=cache, workers=0, progress=False, on_record=stop_after_two)
+    assert res.interrupted
+    assert len(res.records) == 2 and res.summary["attempts"] == 2
+
+
+@pytest.mark.parametrize(
+    ("kw", "name"),
+    [
+        ({"objects": "teapot:3"}, "object"),
+        ({"strategy": "jiggle"}, "--strategy"),
+        ({"objects": "sphere:30"}, "--objects"),
+        ({"attempts": 0}, "--attempts"),
+        ({"trials": 0}, "--trials"),
+    ],
+)
+def test_bad_campaigns_are_refused_before_any_work(kw: dict[str, object], name: str) -> None:
+    with pytest.raises(ParameterError) as info:
+        CampaignSpec(**kw)  # type: ignore[arg-type]
+    assert info.value.name == name
+
+
+def test_a_bin_that_fits_is_accepted() -> None:
+    scene = bp.check_bin("cylinder:10,prism345:8")
+    assert sum(n for _, n in scene.objects) == 18
+    drop_a, _ = bp.bin_rngs(1, 0)
+    drop_b, _ = bp.bin_rngs(1, 0)
+    assert np.array_equal(drop_a.random(4), drop_b.random(4))

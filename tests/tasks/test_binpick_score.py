@@ -1,0 +1,89 @@
+"""Decision scoring and the campaign's statistics, against independent derivations."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from simplehands.tasks.binpick_score import (
+    OUTCOMES,
+    Z95,
+    decision_outcome,
+    summarize,
+    wilson_interval,
+)
+
+#: The interval bounds are roots of a quadratic solved two ways in float64.
+ROOT_TOL = 1e-9
+
+
+@pytest.mark.parametrize(("s", "n"), [(0, 10), (3, 10), (10, 10), (45, 200), (1, 1), (130, 200)])
+def test_wilson_bounds_are_the_roots_of_the_score_equation(s: int, n: int) -> None:
+    """Wilson's interval is {p : |p_hat - p| <= z sqrt(p (1 - p) / n)}: its ends solve
+    (n + z^2) p^2 - (2 n p_hat + z^2) p + n p_hat^2 = 0 (numpy.roots, independently)."""
+    p_hat = s / n
+    roots = np.sort(np.roots([n + Z95**2, -(2 * n * p_hat + Z95**2), n * p_hat**2]).real)
+    low, high = wilson_interval(s, n)
+    assert low == pytest.approx(max(roots[0], 0.0), abs=ROOT_TOL)
+    assert high == pytest.approx(min(roots[1], 1.0), abs=ROOT_TOL)
+    assert low <= p_hat <= high
+
+
+def test_wilson_known_value_and_no_data() -> None:
+    # 0 of n: the upper bound is z^2 / (n + z^2) in closed form.
+    assert wilson_interval(0, 20)[1] == pytest.approx(Z95**2 / (20 + Z95**2), rel=1e-12)
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+
+
+def test_the_95_quantile() -> None:
+    # Phi(z) = 0.975 through the error function.
+    assert 0.5 * (1 + math.erf(Z95 / math.sqrt(2))) == pytest.approx(0.975, abs=1e-12)
+
+
+def test_every_decision_has_the_outcome_its_definition_gives() -> None:
+    for accept, n_held, true_class, pred in itertools.product(
+        (False, True), (0, 1, 2, 3), (-1, 0, 1), (-1, 0, 1)
+    ):
+        out = decision_outcome(accept, n_held, true_class, pred)
+        one_known = n_held == 1 and true_class >= 0
+        if accept and one_known and pred == true_class:
+            assert out == "true_accept"
+        elif accept:
+            assert out == "false_accept"  # wrong count, unknown pose or wrong class
+        elif one_known:
+            assert out == "false_reject"
+        else:
+            assert out == "correct_reject"
+
+
+def test_summary_counts_and_ratios() -> None:
+    recs = [
+        {"trial": 0, "attempt": 1, "outcome": "correct_reject", "sim_time": 2.0},
+        {"trial": 0, "attempt": 2, "outcome": "true_accept", "sim_time": 3.0,
+         "pose_error_mm": 1.0, "pose_error_deg": 2.0},
+        {"trial": 1, "attempt": 1, "outcome": "diverged", "sim_time": 1.0},
+        {"trial": 1, "attempt": 2, "outcome": "false_accept", "sim_time": 2.0,
+         "pose_error_mm": 5.0, "pose_error_deg": 40.0},
+        {"trial": 2, "attempt": 1, "outcome": "true_accept", "sim_time": 4.0,
+         "pose_error_mm": 3.0, "pose_error_deg": 4.0},
+    ]  # fmt: skip
+    s = summarize(recs, trials=3)
+    assert s["attempts"] == 5 and s["successes"] == 2 and s["accepts"] == 3
+    assert s["success_per_attempt"] == pytest.approx(2 / 5)
+    assert s["false_accept_rate"] == pytest.approx(1 / 3)
+    assert s["attempts_per_success"] == pytest.approx(5 / 2)
+    assert s["sim_seconds_per_success"] == pytest.approx(12.0 / 2)
+    assert s["trial_success_rate"] == pytest.approx(2 / 3)
+    assert sum(s["outcomes"].values()) == 5 and set(s["outcomes"]) == set(OUTCOMES)
+    assert s["pose_error_mm_median"] == pytest.approx(3.0)
+    assert s["success_by_attempt"]["1"] == {"attempts": 3, "successes": 1}
+    assert s["ci95"] == list(wilson_interval(2, 5))
+
+
+def test_summary_of_nothing_has_no_ratios() -> None:
+    s = summarize([], trials=0)
+    assert s["success_per_attempt"] is None and s["attempts_per_success"] is None
+    assert s["ci95"] == [0.0, 1.0]

@@ -1,0 +1,65 @@
+"""Strategies: where and how each attempt is made (no simulation)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from simplehands.errors import ParameterError
+from simplehands.tasks.binpick_strategy import (
+    HEAP_CANDIDATES,
+    STRATEGIES,
+    Observation,
+    parse_compare,
+    plan_attempt,
+    table_plan,
+)
+
+LIMIT = 0.016  # m: about the default hand's room in the default bin
+
+
+@pytest.mark.parametrize("strategy", STRATEGIES)
+def test_plans_stay_where_the_hand_fits_and_are_seeded(strategy: str) -> None:
+    for seed in range(20):
+        a = plan_attempt(strategy, [], LIMIT, rng=np.random.default_rng(seed))
+        b = plan_attempt(strategy, [], LIMIT, rng=np.random.default_rng(seed))
+        assert a == b
+        assert all(abs(v) <= LIMIT for v in a.xy)
+        t = table_plan(strategy, LIMIT, rng=np.random.default_rng(seed))
+        assert all(abs(v) <= LIMIT for v in t.xy)
+
+
+def test_paper_strategies_prepare_as_named() -> None:
+    rng = np.random.default_rng(0)
+    prep = {s: plan_attempt(s, [], LIMIT, rng=rng) for s in STRATEGIES[:4]}
+    assert (prep["plain"].shake, prep["plain"].sweep) == (False, False)
+    assert (prep["shake"].shake, prep["shake"].sweep) == (True, False)
+    assert (prep["sweep"].shake, prep["sweep"].sweep) == (False, True)
+    assert (prep["shake+sweep"].shake, prep["shake+sweep"].sweep) == (True, True)
+    # After a sweep the grasp is over the heap at the -x end of the sweep.
+    assert prep["sweep"].xy[0] == -LIMIT and prep["shake+sweep"].xy[0] == -LIMIT
+
+
+def test_adaptive_reacts_to_what_the_encoders_said() -> None:
+    rng = np.random.default_rng(1)
+    spot = (0.005, -0.004)
+    two = plan_attempt("adaptive", [Observation(spot, 2, False)], LIMIT, rng=rng)
+    assert (two.shake, two.sweep, two.xy) == (True, False, spot)
+    one = plan_attempt("adaptive", [Observation(spot, 1, False)], LIMIT, rng=rng)
+    assert (one.shake, one.sweep, one.xy) == (False, False, spot)
+    # After an empty grasp at the heap's +y end, the next goes to the far (-y) end.
+    empty = plan_attempt("adaptive", [Observation((-LIMIT, LIMIT), 0, False)], LIMIT, rng=rng)
+    assert (empty.shake, empty.sweep) == (True, True)
+    assert empty.xy == (-LIMIT, pytest.approx(-LIMIT))
+    # Two empties at both ends: the middle of the heap.
+    hist = [Observation((-LIMIT, LIMIT), 0, False), Observation((-LIMIT, -LIMIT), 0, False)]
+    mid = plan_attempt("adaptive", hist, LIMIT, rng=rng)
+    assert mid.xy[1] == pytest.approx(0.0, abs=2 * LIMIT / (HEAP_CANDIDATES - 1) / 2)
+
+
+def test_compare_lists() -> None:
+    assert parse_compare("all") == STRATEGIES
+    assert parse_compare("plain, shake") == ("plain", "shake")
+    for bad in ("plain,jiggle", "", "plain,plain"):
+        with pytest.raises(ParameterError):
+            parse_compare(bad)
