@@ -32,6 +32,6 @@ __all__ = [
     "reach",
     "release",
     "run_grasp",
-    "scene_mjcf",
     "withdraw",
+    "scene_mjcf",
 ]
