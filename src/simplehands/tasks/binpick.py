@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from simplehands.errors import ParameterError
+from simplehands.tables.progress import Progress
 from simplehands.tasks.binpick_score import decision_outcome, summarize
 from simplehands.tasks.binpick_strategy import Observation, check_strategy, plan_attempt
 from simplehands.tasks.binpick_tables import ensure_table, fit_localizer, table_spec
@@ -372,18 +373,28 @@ def run_campaign(
     jobs = bin_jobs(spec, path)
     records: list[dict[str, Any]] = []
     interrupted = False
+    bar = Progress(spec.trials, f"{spec.strategy} trials", enabled=progress)
+
+    def count_trials(rec: dict[str, Any]) -> None:
+        if rec["accept"] or rec["attempt"] == spec.attempts:
+            bar.update(1)
+        if on_record is not None:
+            on_record(rec)
+
     try:
         if workers is None or workers <= 1 or len(jobs) == 1:
             # Records reach ``records`` as they are made, so Ctrl-C keeps them all.
-            sink = _chain(records, on_record)
+            sink = _chain(records, count_trials)
             for job in jobs:
                 run_bin(job, on_record=sink)
         else:
-            records = _run_parallel(jobs, workers)
+            records = _run_parallel(jobs, workers, bar)
     except _Partial as part:
         records, interrupted = part.records, True
     except KeyboardInterrupt:
         interrupted = True
+    finally:
+        bar.close()
     records.sort(key=lambda r: (r["trial"], r["attempt"]))
     trials = len({r["trial"] for r in records}) if interrupted else spec.trials
     return CampaignResult(
@@ -407,7 +418,7 @@ def _chain(
     return on
 
 
-def _run_parallel(jobs: list[_Bin], workers: int) -> list[dict[str, Any]]:
+def _run_parallel(jobs: list[_Bin], workers: int, bar: Any) -> list[dict[str, Any]]:
     import multiprocessing
 
     records: list[dict[str, Any]] = []
@@ -415,8 +426,9 @@ def _run_parallel(jobs: list[_Bin], workers: int) -> list[dict[str, Any]]:
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
         futures = [pool.submit(_run_bin_job, job) for job in jobs]
         try:
-            for f in futures:
+            for f, job in zip(futures, jobs, strict=True):
                 records.extend(f.result())
+                bar.update(job.n_trials)
         except KeyboardInterrupt:
             for f in futures:
                 f.cancel()
