@@ -89,3 +89,34 @@ def test_bad_input_is_one_line_and_exit_2(
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and names in err
     assert not (tmp_path / "c").exists()  # refused before any work
+
+
+def test_ctrl_c_prints_and_saves_the_results_so_far(
+    cache: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A KeyboardInterrupt in the middle of the trials (as Ctrl-C raises it)."""
+    import simplehands.tasks.binpick as bp
+
+    real = bp.run_bin
+
+    def interrupted(job: bp._Bin, **kw: object) -> list[dict[str, object]]:
+        sink = kw["on_record"]
+        seen = []
+
+        def stop(rec: dict[str, object]) -> None:
+            sink(rec)  # type: ignore[operator]
+            seen.append(rec)
+            if len(seen) == 2:
+                raise KeyboardInterrupt
+
+        return real(job, on_record=stop)
+
+    monkeypatch.setattr(bp, "run_bin", interrupted)
+    monkeypatch.chdir(tmp_path)
+    result = CliRunner().invoke(
+        cli, ["binpick", *TINY, "--strategy", "plain", "--cache", str(cache)]
+    )
+    assert result.exit_code == 130
+    assert "interrupted: the results so far" in result.output
+    saved = json.loads((tmp_path / "binpick-partial" / "results.json").read_text())
+    assert len(saved["plain"]["records"]) == 2 and saved["plain"]["interrupted"]
