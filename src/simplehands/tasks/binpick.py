@@ -63,9 +63,10 @@ class CampaignSpec:
     threshold : float
         The localizer's acceptance threshold on its calibrated confidence.
     friction : float, optional
-        Sliding friction of the scene's contacts (``None``: the scene default).
+        Sliding friction of the parts and the bin (``None``: ``sim.BIN_FRICTION``).
     hand : dict
-        The hand spec as a dict (``SimpleHandSpec.to_dict()``); empty = defaults.
+        The hand spec as a dict (``SimpleHandSpec.to_dict()``); empty = the bin design
+        ``hands.bin_hand()``. Every attempt runs ``sim.bin_episode()``.
     """
 
     objects: str = "cylinder:10"
@@ -104,11 +105,12 @@ def check_bin(objects: str, friction: float | None = None) -> Any:
     bin), or a friction out of range.
     """
     from simplehands.geometry.catalog import parse_object_counts
-    from simplehands.sim.scene import SceneSpec
+    from simplehands.sim.scene import BIN_FRICTION, SceneSpec
 
     parts = parse_object_counts(objects)
-    kw: dict[str, Any] = {} if friction is None else {"friction": friction}
-    scene = SceneSpec(kind="bin", objects=parts, **kw)
+    scene = SceneSpec(
+        kind="bin", objects=parts, friction=BIN_FRICTION if friction is None else friction
+    )
     w, h = scene.bin_half_width, scene.bin_wall_height
     capacity = PACKING * (2 * w) ** 2 * h
     volume = sum(float(o.volume) * n for o, n in parts)
@@ -175,16 +177,17 @@ def run_bin(
 ) -> list[dict[str, Any]]:
     """Run one bin's trials; one record per attempt (see :func:`_record`)."""
     from simplehands.geometry.poses import pose_error
-    from simplehands.hands.simple_hand import SimpleHandSpec
     from simplehands.localize.localizer import assign_classes
+    from simplehands.sim.episode import bin_episode
     from simplehands.sim.session import BinSession
 
     spec = job.spec
     model = _model(job.table_path, spec.threshold)
-    hand = SimpleHandSpec.from_dict(spec.hand) if spec.hand else SimpleHandSpec()
+    hand = campaign_hand(spec)
+    episode = bin_episode()
     full = check_bin(spec.objects, spec.friction)
     drop_rng, act_rng = bin_rngs(spec.seed, job.index)
-    session = BinSession(hand, full, recorder=recorder)
+    session = BinSession(hand, full, episode=episode, recorder=recorder)
     session.fill(rng=drop_rng)
     state = bin_state(session)
     records: list[dict[str, Any]] = []
@@ -194,7 +197,7 @@ def run_bin(
             if session.broken or session.remaining == 0:
                 # A diverged bin, or an emptied one: drop what is left (or a full bin).
                 scene = _remaining_scene(session.scene, session.removed)
-                session = BinSession(hand, scene)
+                session = BinSession(hand, scene, episode=episode)
                 session.fill(rng=drop_rng)
                 state = bin_state(session)
             n_in_bin = session.remaining
@@ -334,12 +337,16 @@ def prepare_table(
     }
 
 
+def campaign_hand(spec: CampaignSpec) -> Any:
+    """The campaign's hand: ``spec.hand`` if given, else the bin design ``bin_hand()``."""
+    from simplehands.hands.simple_hand import SimpleHandSpec, bin_hand
+
+    return SimpleHandSpec.from_dict(spec.hand) if spec.hand else bin_hand()
+
+
 def _hand_dict(spec: CampaignSpec) -> dict[str, Any]:
     # The full hand dict, so that a change of the hand's defaults changes the table.
-    from simplehands.hands.simple_hand import SimpleHandSpec
-
-    hand = SimpleHandSpec.from_dict(spec.hand) if spec.hand else SimpleHandSpec()
-    return hand.to_dict()
+    return dict(campaign_hand(spec).to_dict())
 
 
 def _friction(spec: CampaignSpec) -> float:

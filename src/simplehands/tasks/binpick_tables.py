@@ -2,8 +2,8 @@
 
 The localizer must learn from grasps in clutter made the way the strategy makes them
 (issue 6): each strategy's table is a ``dynamic``-style bin table whose every sample
-drops a fresh bin and makes one attempt with the strategy's own preparation and
-grasp spot (:func:`~simplehands.tasks.binpick_strategy.table_plan`). These are
+drops a fresh bin and makes one attempt (``sim.bin_episode()``, as the campaign's)
+with the strategy's own preparation and grasp spot (:func:`~simplehands.tasks.binpick_strategy.table_plan`). These are
 custom table generators (``TableSpec.generator = "simplehands.tasks.binpick_tables:
 shake_sweep"``), so the Parquet storage, the Dask build, resume and the metadata are
 the table layer's own.
@@ -120,6 +120,7 @@ def _sample(
     strategy: str, spec: TableSpec, sample_id: int, rng: np.random.Generator
 ) -> dict[str, Any]:
     """One training grasp: a fresh bin, the strategy's preparation and spot, one attempt."""
+    from simplehands.sim.episode import bin_episode
     from simplehands.sim.scene import SceneSpec
     from simplehands.sim.session import BinSession
 
@@ -127,7 +128,7 @@ def _sample(
     row = base_row(spec, hand)
     scene = SceneSpec(kind="bin", objects=objects_of(spec), friction=spec.friction)
     bin_seed = int(rng.integers(0, 2**31 - 1))
-    session = BinSession(hand, scene)
+    session = BinSession(hand, scene, episode=bin_episode())
     episode_rng = np.random.default_rng(bin_seed)
     ok = session.fill(rng=episode_rng)
     plan = table_plan(strategy, session.reach_limit, rng=rng)
