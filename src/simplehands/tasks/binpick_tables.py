@@ -3,8 +3,9 @@
 The localizer must learn from grasps in clutter made the way the strategy makes them
 (issue 6): each strategy's table is a ``dynamic``-style bin table whose every sample
 drops a fresh bin and makes one attempt (``sim.bin_episode()``, as the campaign's)
-with the strategy's own preparation and grasp spot (:func:`~simplehands.tasks.binpick_strategy.table_plan`). These are
-custom table generators (``TableSpec.generator = "simplehands.tasks.binpick_tables:
+with the strategy's own preparation and grasp spot
+(:func:`~simplehands.tasks.binpick_strategy.table_plan`). These are custom table
+generators (``TableSpec.generator = "simplehands.tasks.binpick_tables:
 shake_sweep"``), so the Parquet storage, the Dask build, resume and the metadata are
 the table layer's own.
 
