@@ -62,6 +62,13 @@ class CampaignSpec:
         table serves every campaign seed; never the same bins as the campaign's).
     threshold : float
         The localizer's acceptance threshold on its calibrated confidence.
+    class_position_tol, class_angle_tol : float
+        Pose-class tolerances of the localizer (m, rad). Looser than the localizer's
+        defaults (3 mm, 10 deg): a cylinder held across the fingers slides along its
+        axis, so its held poses spread over ~25 mm (a non-isolated family, Sec. 2.3),
+        and the 3 mm clusters hold too few grasps to form classes.
+    min_class_size : int
+        Smallest pose class, in single-part table grasps.
     friction : float, optional
         Sliding friction of the parts and the bin (``None``: ``sim.BIN_FRICTION``).
     hand : dict
@@ -77,6 +84,9 @@ class CampaignSpec:
     table_samples: int = 300
     table_seed: int = 0
     threshold: float = 0.9
+    class_position_tol: float = 0.01
+    class_angle_tol: float = math.radians(30.0)
+    min_class_size: int = 3
     friction: float | None = None
     hand: dict[str, Any] = field(default_factory=dict)
 
@@ -90,6 +100,12 @@ class CampaignSpec:
             raise ParameterError("--table-seed", self.table_seed, "an integer >= 0")
         if not (isinstance(self.threshold, int | float) and 0.0 <= self.threshold <= 1.0):
             raise ParameterError("--threshold", self.threshold, "a number in [0, 1]")
+        for name in ("class_position_tol", "class_angle_tol"):
+            v = getattr(self, name)
+            if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
+                raise ParameterError(name, v, "a finite number > 0")
+        if isinstance(self.min_class_size, bool) or not isinstance(self.min_class_size, int):
+            raise ParameterError("min_class_size", self.min_class_size, "an integer >= 1")
         check_bin(self.objects, self.friction)
         object.__setattr__(self, "hand", dict(self.hand))
 
@@ -159,13 +175,19 @@ class _Bin:
 _MODELS: dict[str, Any] = {}
 
 
-def _model(path: str, threshold: float) -> Any:
-    """The fitted localizer of a table, once per process."""
+def _model(path: str, spec: CampaignSpec) -> Any:
+    """The fitted localizer of a table, once per process and settings."""
     from simplehands.localize import LocalizerSettings
 
-    key = f"{path}|{threshold!r}"
+    settings = LocalizerSettings(
+        threshold=spec.threshold,
+        position_tol=spec.class_position_tol,
+        angle_tol=spec.class_angle_tol,
+        min_class_size=spec.min_class_size,
+    )
+    key = f"{path}|{settings!r}"
     if key not in _MODELS:
-        _MODELS[key] = fit_localizer(Path(path), LocalizerSettings(threshold=threshold))
+        _MODELS[key] = fit_localizer(Path(path), settings)
     return _MODELS[key]
 
 
@@ -182,7 +204,7 @@ def run_bin(
     from simplehands.sim.session import BinSession
 
     spec = job.spec
-    model = _model(job.table_path, spec.threshold)
+    model = _model(job.table_path, spec)
     hand = campaign_hand(spec)
     episode = bin_episode()
     full = check_bin(spec.objects, spec.friction)
@@ -327,7 +349,7 @@ def prepare_table(
         friction=_friction(spec),
     )
     path, built = ensure_table(tspec, cache, workers=workers, progress=progress)
-    model = _model(str(path), spec.threshold)
+    model = _model(str(path), spec)
     return path, {
         "path": str(path),
         "digest": tspec.digest,

@@ -47,10 +47,12 @@ def code_digest() -> str:
 
     root = Path(simplehands.__file__).parent
     h = hashlib.sha256(simplehands.__version__.encode())
-    for sub in ("hands", "sim", "geometry", "tasks"):
-        for p in sorted((root / sub).glob("*.py")):
-            h.update(p.name.encode())
-            h.update(p.read_bytes())
+    files = [p for sub in ("hands", "sim", "geometry") for p in sorted((root / sub).glob("*.py"))]
+    # The training grasps' own code: these two modules, not the whole tasks layer.
+    files += [root / "tasks" / "binpick_tables.py", root / "tasks" / "binpick_strategy.py"]
+    for p in files:
+        h.update(p.name.encode())
+        h.update(p.read_bytes())
     return h.hexdigest()[:12]
 
 
