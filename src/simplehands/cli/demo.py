@@ -19,7 +19,7 @@ from simplehands.cli.output import emit, json_option
 DEMO_OBJECTS = "cylinder:10"
 DEMO_TRIALS = 20
 DEMO_ATTEMPTS = 4
-DEMO_TABLE_SAMPLES = 120
+DEMO_TABLE_SAMPLES = 100
 
 
 @click.command()

@@ -69,6 +69,12 @@ class CampaignSpec:
         and the 3 mm clusters hold too few grasps to form classes.
     min_class_size : int
         Smallest pose class, in single-part table grasps.
+    n_neighbors : int
+        Neighbours that vote in the localizer. Fewer than its default 15: a table of a
+        few hundred bin grasps holds only some 50 single-part grasps spread over
+        several classes, so 15 neighbours always mix classes (measured on 100-grasp
+        tables: 0 of 61 single-part grasps accepted with 15 or 7, 8 with 5, none of
+        the non-single grasps).
     friction : float, optional
         Sliding friction of the parts and the bin (``None``: ``sim.BIN_FRICTION``).
     hand : dict
@@ -87,6 +93,7 @@ class CampaignSpec:
     class_position_tol: float = 0.01
     class_angle_tol: float = math.radians(30.0)
     min_class_size: int = 3
+    n_neighbors: int = 5
     friction: float | None = None
     hand: dict[str, Any] = field(default_factory=dict)
 
@@ -104,8 +111,10 @@ class CampaignSpec:
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
                 raise ParameterError(name, v, "a finite number > 0")
-        if isinstance(self.min_class_size, bool) or not isinstance(self.min_class_size, int):
-            raise ParameterError("min_class_size", self.min_class_size, "an integer >= 1")
+        for name in ("min_class_size", "n_neighbors"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+                raise ParameterError(name, v, "an integer >= 1")
         check_bin(self.objects, self.friction)
         object.__setattr__(self, "hand", dict(self.hand))
 
@@ -184,6 +193,7 @@ def _model(path: str, spec: CampaignSpec) -> Any:
         position_tol=spec.class_position_tol,
         angle_tol=spec.class_angle_tol,
         min_class_size=spec.min_class_size,
+        n_neighbors=spec.n_neighbors,
     )
     key = f"{path}|{settings!r}"
     if key not in _MODELS:
