@@ -36,8 +36,10 @@ def test_paper_strategies_prepare_as_named() -> None:
     assert (prep["shake"].shake, prep["shake"].sweep) == (True, False)
     assert (prep["sweep"].shake, prep["sweep"].sweep) == (False, True)
     assert (prep["shake+sweep"].shake, prep["shake+sweep"].sweep) == (True, True)
-    # After a sweep the grasp is over the heap at the -x end of the sweep.
+    # After a sweep the grasp is over the heap at the -x end of the sweep (by default).
     assert prep["sweep"].xy[0] == -LIMIT and prep["shake+sweep"].xy[0] == -LIMIT
+    moved = plan_attempt("sweep", [], LIMIT, rng=rng, heap_x=-0.01)
+    assert moved.xy[0] == -0.01
 
 
 def test_adaptive_reacts_to_what_the_encoders_said() -> None:
@@ -47,14 +49,22 @@ def test_adaptive_reacts_to_what_the_encoders_said() -> None:
     assert (two.shake, two.sweep, two.xy) == (True, False, spot)
     one = plan_attempt("adaptive", [Observation(spot, 1, False)], LIMIT, rng=rng)
     assert (one.shake, one.sweep, one.xy) == (False, False, spot)
-    # After an empty grasp at the heap's +y end, the next goes to the far (-y) end.
-    empty = plan_attempt("adaptive", [Observation((-LIMIT, LIMIT), 0, False)], LIMIT, rng=rng)
-    assert (empty.shake, empty.sweep) == (True, True)
-    assert empty.xy == (-LIMIT, pytest.approx(-LIMIT))
-    # Two empties at both ends: the middle of the heap.
-    hist = [Observation((-LIMIT, LIMIT), 0, False), Observation((-LIMIT, -LIMIT), 0, False)]
-    mid = plan_attempt("adaptive", hist, LIMIT, rng=rng)
-    assert mid.xy[1] == pytest.approx(0.0, abs=2 * LIMIT / (HEAP_CANDIDATES - 1) / 2)
+    # One empty grasp at a corner: a plain grasp at the opposite corner of the grid.
+    empty = plan_attempt("adaptive", [Observation((LIMIT, LIMIT), 0, False)], LIMIT, rng=rng)
+    assert (empty.shake, empty.sweep) == (False, False)
+    assert empty.xy == (pytest.approx(-LIMIT), pytest.approx(-LIMIT))
+    # Two empty grasps in a row: heap the parts up and grasp over the heap.
+    hx = -LIMIT + 0.004
+    hist = [Observation((0.0, 0.0), 0, False), Observation((-LIMIT, LIMIT), 0, False)]
+    heap = plan_attempt("adaptive", hist, LIMIT, rng=rng, heap_x=hx)
+    assert (heap.shake, heap.sweep, heap.xy[0]) == (True, True, hx)
+    # Empty grasps at both ends of the heap: its middle next.
+    hist = [Observation((hx, LIMIT), 0, False, True), Observation((hx, -LIMIT), 0, False, True)]
+    mid = plan_attempt("adaptive", hist, LIMIT, rng=rng, heap_x=hx)
+    assert mid.xy == (hx, pytest.approx(0.0, abs=LIMIT / (HEAP_CANDIDATES - 1)))
+    # An accepted grasp is not retried in place.
+    after = plan_attempt("adaptive", [Observation(spot, 1, True)], LIMIT, rng=rng)
+    assert (after.shake, after.sweep) == (False, False)
 
 
 def test_compare_lists() -> None:

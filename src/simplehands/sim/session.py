@@ -155,6 +155,11 @@ class BinSession:
         """How far (m) the open hand can go from the bin centre along x or y."""
         return sweep_reach(self.runner)
 
+    @property
+    def heap_x(self) -> float:
+        """Where (world x, m) the hand is left over the heap after a sweep."""
+        return -self.reach_limit + self.episode.sweep_grasp_offset
+
     def object_kinds(self) -> list[int]:
         """Index into ``scene.objects`` of every object of the scene, in body order."""
         return [i for i, (_, n) in enumerate(self.scene.objects) for _ in range(n)]
@@ -185,7 +190,7 @@ class BinSession:
             if shake:
                 shake_bin(runner)
             if sweep:
-                sweep_bin(runner, speed=ep.reach_speed)
+                sweep_bin(runner, speed=ep.reach_speed, grasp_offset=ep.sweep_grasp_offset)
             reach(runner, ep, xy=at)
             if not close(runner, ep):
                 status, detail = "timeout", "the grasp did not settle"

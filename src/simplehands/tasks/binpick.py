@@ -223,8 +223,9 @@ def run_bin(
     session.fill(rng=drop_rng)
     state = bin_state(session)
     records: list[dict[str, Any]] = []
+    # What the hand saw on this bin (the adaptive strategy remembers empty spots).
+    history: list[Observation] = []
     for t in range(job.n_trials):
-        history: list[Observation] = []
         for k in range(1, spec.attempts + 1):
             if session.broken or session.remaining == 0:
                 # A diverged bin, or an emptied one: drop what is left (or a full bin).
@@ -232,8 +233,11 @@ def run_bin(
                 session = BinSession(hand, scene, episode=episode)
                 session.fill(rng=drop_rng)
                 state = bin_state(session)
+                history = []
             n_in_bin = session.remaining
-            plan = plan_attempt(spec.strategy, history, session.reach_limit, rng=act_rng)
+            plan = plan_attempt(
+                spec.strategy, history, session.reach_limit, rng=act_rng, heap_x=session.heap_x
+            )
             att = session.attempt(plan.xy, shake=plan.shake, sweep=plan.sweep, rng=act_rng)
             rec: dict[str, Any] = {
                 "strategy": spec.strategy,
@@ -258,7 +262,7 @@ def run_bin(
                     "count": -1,
                     "sim_time": att.sim_time,
                 }
-                history.append(Observation(att.xy, -1, False))
+                history.append(Observation(att.xy, -1, False, plan.sweep))
                 records.append(rec)
                 if on_record:
                     on_record(rec)
@@ -286,7 +290,7 @@ def run_bin(
                 rec |= {"pose_error_mm": 1e3 * float(d), "pose_error_deg": math.degrees(float(a))}
             back = session.take(att) if p["accept"] else session.put_back()
             rec["sim_time"] = att.sim_time + back
-            history.append(Observation(att.xy, p["count"], p["accept"]))
+            history.append(Observation(att.xy, p["count"], p["accept"], plan.sweep))
             records.append(rec)
             if on_record:
                 on_record(rec)

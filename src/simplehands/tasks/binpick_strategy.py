@@ -14,15 +14,19 @@ grasping blindly:
 ``shake+sweep``
     Both, in that order.
 
-Beyond the paper, ``adaptive`` lets the outcome of the previous attempt — as the
-*localizer* saw it from the encoders, never the simulator's truth — choose the next
-preparation and location ("a variety of motion and perceptual strategies", Sec. 1.1):
+Beyond the paper, ``adaptive`` lets the outcomes of the earlier attempts on this bin —
+as the *localizer* read them from the encoders, never the simulator's truth — choose
+the next preparation and spot ("a variety of motion and perceptual strategies",
+Sec. 1.1). Blind grasps empty the spots they reach, so it remembers where grasps came
+up empty:
 
-* first attempt of a trial, or the last grasp was empty: shake and sweep, grasp over
-  the heap at the spot farthest from the earlier empty grasps;
-* the last grasp held two or more: shake only (spread the heap), grasp there again;
+* the last grasp held two or more: shake only (spread them), grasp there again;
 * the last grasp held one part in an unrecognized or doubtful pose: no preparation,
-  grasp again where it was (the rejected part was just dropped right there).
+  grasp again where it was (the rejected part was just dropped right there);
+* the last two grasps came up empty: shake and sweep the parts into a heap, grasp
+  over the heap at the spot farthest from the empty grasps there;
+* otherwise (first attempt, after an accept or one empty grasp): a plain grasp at the
+  spot of a 3 x 3 grid farthest from the recent empty grasps.
 """
 
 from __future__ import annotations
@@ -39,6 +43,9 @@ STRATEGIES = (*PAPER_STRATEGIES, "adaptive")
 
 #: Candidate spots along the heap the adaptive strategy chooses from.
 HEAP_CANDIDATES = 9
+#: Grid of plain-grasp spots per axis, and how many recent attempts it remembers.
+GRID = 3
+MEMORY = 8
 
 
 @dataclass(frozen=True, slots=True)
@@ -52,11 +59,14 @@ class Observation:
     count : int
         The localizer's count: 0, 1 or 2 (two or more); -1 if the attempt diverged.
     accepted : bool
+    swept : bool
+        The attempt followed a sweep (its spot is on the heap).
     """
 
     xy: tuple[float, float]
     count: int
     accepted: bool
+    swept: bool = False
 
 
 @dataclass(frozen=True, slots=True)
@@ -95,10 +105,10 @@ def _random_spot(limit: float, rng: np.random.Generator) -> tuple[float, float]:
     return (float(x), float(y))
 
 
-def _heap_spot(limit: float, rng: np.random.Generator) -> tuple[float, float]:
-    # The sweep ends over the heap at x = -limit (sim.prep.sweep_bin); the heap runs
-    # along the wall, so only y is blind.
-    return (-limit, float(rng.uniform(-limit, limit)))
+def _heap_spot(limit: float, heap_x: float, rng: np.random.Generator) -> tuple[float, float]:
+    # The sweep leaves the hand over the heap at x = heap_x (sim.prep.sweep_bin); the
+    # heap runs along the wall, so only y is blind.
+    return (heap_x, float(rng.uniform(-limit, limit)))
 
 
 def plan_attempt(
@@ -107,49 +117,70 @@ def plan_attempt(
     limit: float,
     *,
     rng: np.random.Generator,
+    heap_x: float | None = None,
 ) -> Plan:
-    """The next attempt of ``strategy`` given this trial's earlier observations.
+    """The next attempt of ``strategy`` given the earlier observations on this bin.
 
     Parameters
     ----------
     strategy : str
         One of :data:`STRATEGIES`.
     history : list of Observation
-        Earlier attempts of the current trial, oldest first.
+        Earlier attempts on this bin, oldest first (only ``adaptive`` reads it).
     limit : float, m
         The hand fits anywhere in ``[-limit, limit]^2`` (bin centre at the origin).
     rng : numpy.random.Generator
         Blind spots are random.
+    heap_x : float, m, optional
+        Where the hand is left over the heap after a sweep (default ``-limit``).
     """
     check_strategy(strategy)
+    hx = -limit if heap_x is None else heap_x
     if strategy == "plain":
         return Plan(False, False, _random_spot(limit, rng))
     if strategy == "shake":
         return Plan(True, False, _random_spot(limit, rng))
     if strategy == "sweep":
-        return Plan(False, True, _heap_spot(limit, rng))
+        return Plan(False, True, _heap_spot(limit, hx, rng))
     if strategy == "shake+sweep":
-        return Plan(True, True, _heap_spot(limit, rng))
-    return _adaptive(history, limit, rng)
+        return Plan(True, True, _heap_spot(limit, hx, rng))
+    return _adaptive(history, limit, hx, rng)
 
 
-def _adaptive(history: list[Observation], limit: float, rng: np.random.Generator) -> Plan:
-    last = history[-1] if history else None
-    if last is not None and last.count == 2:
-        return Plan(True, False, last.xy)
-    if last is not None and last.count == 1:
-        return Plan(False, False, last.xy)
-    # Empty, diverged or first: heap up and aim away from the empty grasps on the heap.
-    ys = np.linspace(-limit, limit, HEAP_CANDIDATES)
-    empty = np.array([o.xy[1] for o in history if o.count == 0])
+def _farthest(cands: np.ndarray, empty: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """A candidate (row) farthest from every empty spot; random among ties."""
     if empty.size == 0:
-        return Plan(True, True, _heap_spot(limit, rng))
-    gap = np.min(np.abs(ys[:, None] - empty[None, :]), axis=1)
+        return np.asarray(cands[rng.integers(len(cands))])
+    gap = np.min(np.linalg.norm(cands[:, None, :] - empty[None, :, :], axis=2), axis=1)
     best = np.flatnonzero(gap >= gap.max() - 1e-12)
-    return Plan(True, True, (-limit, float(ys[rng.choice(best)])))
+    return np.asarray(cands[rng.choice(best)])
 
 
-def table_plan(strategy: str, limit: float, *, rng: np.random.Generator) -> Plan:
+def _adaptive(
+    history: list[Observation], limit: float, heap_x: float, rng: np.random.Generator
+) -> Plan:
+    last = history[-1] if history else None
+    if last is not None and not last.accepted and last.count == 2:
+        return Plan(True, False, last.xy)
+    if last is not None and not last.accepted and last.count == 1:
+        return Plan(False, False, last.xy)
+    recent = history[-MEMORY:]
+    if len(history) >= 2 and all(o.count == 0 for o in history[-2:]):
+        ys = np.linspace(-limit, limit, HEAP_CANDIDATES)
+        heap = np.stack([np.full_like(ys, heap_x), ys], axis=1)
+        empty = np.array([o.xy for o in recent if o.count == 0 and o.swept]).reshape(-1, 2)
+        x, y = _farthest(heap, empty, rng)
+        return Plan(True, True, (float(x), float(y)))
+    g = np.linspace(-limit, limit, GRID)
+    grid = np.stack(np.meshgrid(g, g, indexing="ij"), axis=-1).reshape(-1, 2)
+    empty = np.array([o.xy for o in recent if o.count == 0 and not o.swept]).reshape(-1, 2)
+    x, y = _farthest(grid, empty, rng)
+    return Plan(False, False, (float(x), float(y)))
+
+
+def table_plan(
+    strategy: str, limit: float, *, rng: np.random.Generator, heap_x: float | None = None
+) -> Plan:
     """The preparation and spot of one training grasp for ``strategy``'s localizer.
 
     The localizer must learn from grasps made as the strategy makes them (the same
@@ -158,8 +189,8 @@ def table_plan(strategy: str, limit: float, *, rng: np.random.Generator) -> Plan
     """
     check_strategy(strategy)
     if strategy != "adaptive":
-        return plan_attempt(strategy, [], limit, rng=rng)
+        return plan_attempt(strategy, [], limit, rng=rng, heap_x=heap_x)
     kind = int(rng.integers(3))
     if kind == 0:
-        return Plan(True, True, _heap_spot(limit, rng))
+        return Plan(True, True, _heap_spot(limit, -limit if heap_x is None else heap_x, rng))
     return Plan(kind == 1, False, _random_spot(limit, rng))

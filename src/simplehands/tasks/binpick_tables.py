@@ -134,7 +134,7 @@ def _sample(
     session = BinSession(hand, scene, episode=bin_episode())
     episode_rng = np.random.default_rng(bin_seed)
     ok = session.fill(rng=episode_rng)
-    plan = table_plan(strategy, session.reach_limit, rng=rng)
+    plan = table_plan(strategy, session.reach_limit, rng=rng, heap_x=session.heap_x)
     att = session.attempt(plan.xy, shake=plan.shake, sweep=plan.sweep, rng=episode_rng)
     status = att.status if ok else "diverged"
     n_held = att.n_held
