@@ -1,0 +1,196 @@
+"""Bin-picking strategies: what to do before each blind grasp, and where to grasp.
+
+Sec. 1.1 of the paper tried "shaking the bin, and sweeping the bin with the fingers,
+preparatory to the grasping operation"; both helped and together brought the
+success rate "close to 50%". The four paper strategies are those combinations, each
+grasping blindly:
+
+``plain``
+    No preparation; grasp at a uniformly random spot the open hand fits.
+``shake``
+    Shake the bin, then grasp at a random spot.
+``sweep``
+    Sweep the parts into a heap against the -x wall, grasp over the heap (Fig. 3).
+``shake+sweep``
+    Both, in that order.
+
+Beyond the paper, ``adaptive`` lets the outcomes of the earlier attempts on this bin —
+as the *localizer* read them from the encoders, never the simulator's truth — choose
+the next preparation and spot ("a variety of motion and perceptual strategies",
+Sec. 1.1). Blind grasps empty the spots they reach, so it remembers where grasps came
+up empty:
+
+* the last grasp held two or more: shake only (spread them), grasp there again;
+* the last grasp held one part in an unrecognized or doubtful pose: no preparation,
+  grasp again where it was (the rejected part was just dropped right there);
+* the last two grasps came up empty: shake and sweep the parts into a heap, grasp
+  over the heap at the spot farthest from the empty grasps there;
+* otherwise (first attempt, after an accept or one empty grasp): a plain grasp at the
+  spot of a 3 x 3 grid farthest from the recent empty grasps.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from simplehands.errors import ParameterError
+
+#: The paper's strategies, then ours.
+PAPER_STRATEGIES = ("plain", "shake", "sweep", "shake+sweep")
+STRATEGIES = (*PAPER_STRATEGIES, "adaptive")
+
+#: Candidate spots along the heap the adaptive strategy chooses from.
+HEAP_CANDIDATES = 9
+#: Grid of plain-grasp spots per axis, and how many recent attempts it remembers.
+GRID = 3
+MEMORY = 8
+
+
+@dataclass(frozen=True, slots=True)
+class Observation:
+    """What the hand knew after an attempt (no simulator truth).
+
+    Attributes
+    ----------
+    xy : (2,) float, m
+        Where it grasped.
+    count : int
+        The localizer's count: 0, 1 or 2 (two or more); -1 if the attempt diverged.
+    accepted : bool
+    swept : bool
+        The attempt followed a sweep (its spot is on the heap).
+    """
+
+    xy: tuple[float, float]
+    count: int
+    accepted: bool
+    swept: bool = False
+
+
+@dataclass(frozen=True, slots=True)
+class Plan:
+    """The next attempt: preparation and where to grasp (world xy, m)."""
+
+    shake: bool
+    sweep: bool
+    xy: tuple[float, float]
+
+
+def check_strategy(name: str) -> str:
+    """Return ``name`` if it is a strategy, else raise naming the valid ones."""
+    if name not in STRATEGIES:
+        raise ParameterError("--strategy", name, f"one of {', '.join(STRATEGIES)}")
+    return name
+
+
+def parse_compare(text: str) -> tuple[str, ...]:
+    """``"plain,shake"`` or ``"all"`` -> strategy names, validated, order kept."""
+    if text.strip() == "all":
+        return STRATEGIES
+    names = tuple(s.strip() for s in text.split(",") if s.strip())
+    if not names:
+        raise ParameterError("--compare", text, f"'all' or a list of {', '.join(STRATEGIES)}")
+    for n in names:
+        if n not in STRATEGIES:
+            raise ParameterError("--compare", n, f"'all' or a list of {', '.join(STRATEGIES)}")
+    if len(set(names)) != len(names):
+        raise ParameterError("--compare", text, "each strategy at most once")
+    return names
+
+
+def _random_spot(limit: float, rng: np.random.Generator) -> tuple[float, float]:
+    x, y = rng.uniform(-limit, limit, size=2)
+    return (float(x), float(y))
+
+
+def _heap_spot(limit: float, heap_x: float, rng: np.random.Generator) -> tuple[float, float]:
+    # The sweep leaves the hand over the heap at x = heap_x (sim.prep.sweep_bin); the
+    # heap runs along the wall, so only y is blind.
+    return (heap_x, float(rng.uniform(-limit, limit)))
+
+
+def plan_attempt(
+    strategy: str,
+    history: list[Observation],
+    limit: float,
+    *,
+    rng: np.random.Generator,
+    heap_x: float | None = None,
+) -> Plan:
+    """The next attempt of ``strategy`` given the earlier observations on this bin.
+
+    Parameters
+    ----------
+    strategy : str
+        One of :data:`STRATEGIES`.
+    history : list of Observation
+        Earlier attempts on this bin, oldest first (only ``adaptive`` reads it).
+    limit : float, m
+        The hand fits anywhere in ``[-limit, limit]^2`` (bin centre at the origin).
+    rng : numpy.random.Generator
+        Blind spots are random.
+    heap_x : float, m, optional
+        Where the hand is left over the heap after a sweep (default ``-limit``).
+    """
+    check_strategy(strategy)
+    hx = -limit if heap_x is None else heap_x
+    if strategy == "plain":
+        return Plan(False, False, _random_spot(limit, rng))
+    if strategy == "shake":
+        return Plan(True, False, _random_spot(limit, rng))
+    if strategy == "sweep":
+        return Plan(False, True, _heap_spot(limit, hx, rng))
+    if strategy == "shake+sweep":
+        return Plan(True, True, _heap_spot(limit, hx, rng))
+    return _adaptive(history, limit, hx, rng)
+
+
+def _farthest(cands: np.ndarray, empty: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """A candidate (row) farthest from every empty spot; random among ties."""
+    if empty.size == 0:
+        return np.asarray(cands[rng.integers(len(cands))])
+    gap = np.min(np.linalg.norm(cands[:, None, :] - empty[None, :, :], axis=2), axis=1)
+    best = np.flatnonzero(gap >= gap.max() - 1e-12)
+    return np.asarray(cands[rng.choice(best)])
+
+
+def _adaptive(
+    history: list[Observation], limit: float, heap_x: float, rng: np.random.Generator
+) -> Plan:
+    last = history[-1] if history else None
+    if last is not None and not last.accepted and last.count == 2:
+        return Plan(True, False, last.xy)
+    if last is not None and not last.accepted and last.count == 1:
+        return Plan(False, False, last.xy)
+    recent = history[-MEMORY:]
+    if len(history) >= 2 and all(o.count == 0 for o in history[-2:]):
+        ys = np.linspace(-limit, limit, HEAP_CANDIDATES)
+        heap = np.stack([np.full_like(ys, heap_x), ys], axis=1)
+        empty = np.array([o.xy for o in recent if o.count == 0 and o.swept]).reshape(-1, 2)
+        x, y = _farthest(heap, empty, rng)
+        return Plan(True, True, (float(x), float(y)))
+    g = np.linspace(-limit, limit, GRID)
+    grid = np.stack(np.meshgrid(g, g, indexing="ij"), axis=-1).reshape(-1, 2)
+    empty = np.array([o.xy for o in recent if o.count == 0 and not o.swept]).reshape(-1, 2)
+    x, y = _farthest(grid, empty, rng)
+    return Plan(False, False, (float(x), float(y)))
+
+
+def table_plan(
+    strategy: str, limit: float, *, rng: np.random.Generator, heap_x: float | None = None
+) -> Plan:
+    """The preparation and spot of one training grasp for ``strategy``'s localizer.
+
+    The localizer must learn from grasps made as the strategy makes them (the same
+    preparation). For ``adaptive``, which mixes three kinds of attempts, each training
+    grasp draws one of them with equal weight.
+    """
+    check_strategy(strategy)
+    if strategy != "adaptive":
+        return plan_attempt(strategy, [], limit, rng=rng, heap_x=heap_x)
+    kind = int(rng.integers(3))
+    if kind == 0:
+        return Plan(True, True, _heap_spot(limit, -limit if heap_x is None else heap_x, rng))
+    return Plan(kind == 1, False, _random_spot(limit, rng))
