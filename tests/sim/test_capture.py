@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from simplehands.geometry import make_object
+from simplehands.geometry.rotations import quat_multiply as quat_mul
 from simplehands.hands import SimpleHandSpec, bin_hand
 from simplehands.sim import BIN_FRICTION, EpisodeSpec, SceneSpec, bin_episode, run_grasp
-from simplehands.sim.physics import quat_mul
 
 #: The force-limited wrist servo stops within this of its target when nothing blocks
 #: the palm (kp 1000 N/m against the servo's own damping; a few 40 ms chunks).

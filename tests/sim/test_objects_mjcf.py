@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from simplehands.geometry import make_object
+from simplehands.geometry.rotations import quat_multiply as quat_mul
 from simplehands.sim.objects_mjcf import lowest_point, object_mjcf, quat_to_matrix
-from simplehands.sim.physics import quat_mul, random_quaternion
+from simplehands.sim.physics import random_quaternion
 
 #: MuJoCo's primitive-plane distances are exact; its mesh-plane distance uses the
 #: convex hull's vertices, also exact, so only round-off remains.

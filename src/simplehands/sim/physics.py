@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from simplehands.errors import ParameterError, SimpleHandsError
+from simplehands.geometry.rotations import quat_multiply
 from simplehands.hands.mjcf import (
     PALM_BODY,
     SHAFT_JOINT,
@@ -46,21 +47,6 @@ def compile_model(xml: str) -> mujoco.MjModel:
     except ValueError as exc:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else "compile error"
         raise SimpleHandsError(f"the model does not compile: {first}") from None
-
-
-def quat_mul(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Hamilton product of quaternions (w, x, y, z), broadcast over leading axes."""
-    aw, ax, ay, az = np.moveaxis(a, -1, 0)
-    bw, bx, by, bz = np.moveaxis(b, -1, 0)
-    return np.stack(
-        [
-            aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-        ],
-        axis=-1,
-    )
 
 
 class Physics:
@@ -292,7 +278,7 @@ class Physics:
         q_wo = np.array(self._d.xquat[self._obj_body])
         p_ho = (p_wo - p_wh) @ r_wh  # R_WH^T (p_WO - p_WH), row-wise
         q_hw = q_wh * np.array([1.0, -1.0, -1.0, -1.0])
-        q_ho = quat_mul(np.broadcast_to(q_hw, q_wo.shape), q_wo)
+        q_ho = quat_multiply(np.broadcast_to(q_hw, q_wo.shape), q_wo)
         q_ho *= np.where(q_ho[:, :1] < 0.0, -1.0, 1.0)  # a canonical sign: qw >= 0
         return np.concatenate([p_ho, q_ho], axis=1)
 

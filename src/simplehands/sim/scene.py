@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from simplehands.errors import ParameterError, check_nonnegative, check_positive
+from simplehands.geometry.rotations import quat_multiply
 from simplehands.hands.mjcf import HAND_SOLIMP, HAND_SOLREF, hand_mjcf
 from simplehands.hands.simple_hand import SimpleHandSpec
 from simplehands.sim.objects_mjcf import lowest_point, object_mjcf
@@ -312,14 +313,5 @@ def _top(obj: Any, quat: Any) -> float:
     """Highest z of the object's surface with its frame at the origin (m)."""
     # The highest point is the lowest point of the object turned upside down about x.
     flip = np.array([0.0, 1.0, 0.0, 0.0])
-    w1, x1, y1, z1 = flip
-    w2, x2, y2, z2 = np.asarray(quat, dtype=np.float64)
-    q = np.array(
-        [
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        ]
-    )
+    q = quat_multiply(flip, np.asarray(quat, dtype=np.float64))
     return -lowest_point(obj, q)
