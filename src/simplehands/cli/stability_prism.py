@@ -206,19 +206,9 @@ def nonisolated(
         import matplotlib.pyplot as plt
 
         from simplehands._atomic import save_figure_atomic
-        from simplehands.geometry.section import posed_vertices
-        from simplehands.plots.prism import plot_sliding_path
+        from simplehands.plots.prism import plot_traced_path
 
-        ends = [path.q[0], path.q[len(path.q) // 2], path.q[-1]]
-        fig = plot_sliding_path(
-            sp.grasp.layout.pivots,
-            [posed_vertices(sp.grasp.polygon, q) for q in ends],
-            path.q[:, :2],
-            path.arclength,
-            path.eigenvalues,
-            path.grad_norm,
-            palm_radius=sp.grasp.layout.palm_radius,
-        )
+        fig = plot_traced_path(sp.grasp, path)
         save_figure_atomic(fig, plot_path, dpi=130)
         plt.close(fig)
         result["plot"] = str(plot_path)

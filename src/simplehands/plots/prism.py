@@ -194,3 +194,27 @@ def plot_sliding_path(
     ax2.set_title("One eigenvalue stays 0 along the path", fontsize=9)
     fig.tight_layout()
     return fig
+
+
+def plot_traced_path(grasp: Any, path: Any) -> Figure:
+    """:func:`plot_sliding_path` of a traced path of equilibria (start, middle, end).
+
+    Parameters
+    ----------
+    grasp : PrismGrasp
+        The sliding prism's grasp (pivots, polygon, palm radius).
+    path : object
+        A traced path with ``q`` (m, 3), ``arclength``, ``eigenvalues`` and ``grad_norm``.
+    """
+    from simplehands.geometry.section import posed_vertices
+
+    ends = [path.q[0], path.q[len(path.q) // 2], path.q[-1]]
+    return plot_sliding_path(
+        grasp.layout.pivots,
+        [posed_vertices(grasp.polygon, q) for q in ends],
+        path.q[:, :2],
+        path.arclength,
+        path.eigenvalues,
+        path.grad_norm,
+        palm_radius=grasp.layout.palm_radius,
+    )

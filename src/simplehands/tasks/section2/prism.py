@@ -157,10 +157,9 @@ def reproduce(out_dir: Path, *, seed: int = 0, starts: int = 120) -> dict[str, A
 
     from simplehands._atomic import save_figure_atomic
     from simplehands.geometry.polygon import ConvexPolygon
-    from simplehands.geometry.section import posed_vertices
     from simplehands.plots.prism import (
         plot_level_surfaces,
-        plot_sliding_path,
+        plot_traced_path,
         plot_well_slices,
     )
     from simplehands.stability.nonisolated import sliding_prism, trace_path
@@ -238,16 +237,7 @@ def reproduce(out_dir: Path, *, seed: int = 0, starts: int = 120) -> dict[str, A
 
     sp = sliding_prism()
     path = trace_path(sp.grasp, sp.q0)
-    ends = [path.q[0], path.q[len(path.q) // 2], path.q[-1]]
-    fig = plot_sliding_path(
-        sp.grasp.layout.pivots,
-        [posed_vertices(sp.grasp.polygon, q) for q in ends],
-        path.q[:, :2],
-        path.arclength,
-        path.eigenvalues,
-        path.grad_norm,
-        palm_radius=sp.grasp.layout.palm_radius,
-    )
+    fig = plot_traced_path(sp.grasp, path)
     files.append(save_figure_atomic(fig, out / "nonisolated.png", dpi=130))
     plt.close(fig)
 
