@@ -227,6 +227,20 @@ def bin_grasp(shake: bool, sweep: bool, as_json: bool, **kw: Any) -> None:
     _run("bin", kw, as_json, shake=shake, sweep=sweep)
 
 
+def _scene_options(fn: Any) -> Any:
+    """``--scene`` and ``--objects``, shared by ``export`` and ``view``."""
+    fn = click.option("--objects", default=None, help="Bin objects as name:count,... (bin scene).")(
+        fn
+    )
+    return click.option(
+        "--scene",
+        "scene_kind",
+        type=click.Choice(["table", "palm", "bin"]),
+        default="table",
+        show_default=True,
+    )(fn)
+
+
 def _export_scene(kw: dict[str, Any], kind: str) -> tuple[Any, Any]:
     hand = _hand(kw)
     if kind == "bin":
@@ -236,14 +250,7 @@ def _export_scene(kw: dict[str, Any], kind: str) -> tuple[Any, Any]:
 
 @click.command()
 @_object_options
-@click.option(
-    "--scene",
-    "scene_kind",
-    type=click.Choice(["table", "palm", "bin"]),
-    default="table",
-    show_default=True,
-)
-@click.option("--objects", default=None, help="Bin objects as name:count,... (bin scene).")
+@_scene_options
 @_hand_options
 @click.option(
     "--out",
@@ -268,14 +275,7 @@ def export(scene_kind: str, out: Path, as_json: bool, **kw: Any) -> None:
 
 @click.command()
 @_object_options
-@click.option(
-    "--scene",
-    "scene_kind",
-    type=click.Choice(["table", "palm", "bin"]),
-    default="table",
-    show_default=True,
-)
-@click.option("--objects", default=None, help="Bin objects as name:count,... (bin scene).")
+@_scene_options
 @_hand_options
 def view(scene_kind: str, **kw: Any) -> None:
     """Open MuJoCo's interactive viewer on the scene (needs a display)."""
