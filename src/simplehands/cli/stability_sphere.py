@@ -114,6 +114,19 @@ def _offset_text(delta: float | None) -> str:
     return "large offsets" if delta is None else f"small offsets, deflection {delta:g} rad"
 
 
+def _common_checks(
+    offset: str | None, offset_delta: float | None, fingers: int, plot_path: Path | None
+) -> float | None:
+    """Validate the options every sphere command shares; return the offset delta."""
+    from simplehands.errors import check_int_range
+    from simplehands.stability.sphere import MAX_FINGERS
+
+    delta = _delta(offset, offset_delta)
+    _check_plot_path(plot_path)
+    check_int_range("--fingers", fingers, 3, MAX_FINGERS)
+    return delta
+
+
 @click.command()
 @click.option("--ratio", type=float, default=0.5, show_default=True, help="Sphere radius r/R.")
 @_offset_options
@@ -131,13 +144,10 @@ def sphere(
     plot_path: Path | None,
 ) -> None:
     """Gradient, Hessian (stiffness) and stability of the centred sphere (Sec. 2.2)."""
-    delta = _delta(offset, offset_delta)
-    _check_plot_path(plot_path)
-    from simplehands.errors import check_int_range, check_range
-    from simplehands.stability.sphere import MAX_FINGERS
+    from simplehands.errors import check_range
 
     check_range("--ratio", ratio, 0.0, 1.0, low_open=True)
-    check_int_range("--fingers", fingers, 3, MAX_FINGERS)
+    delta = _common_checks(offset, offset_delta, fingers, plot_path)
     check_range("--finger-radius", finger_radius, 0.0, 1.0, high_open=True)
     import numpy as np
 
@@ -186,13 +196,9 @@ def sphere_sweep(
     plot_path: Path | None,
 ) -> None:
     """Centred stiffness eigenvalues against r/R and the crossover ratio (Fig. 5)."""
-    delta = _delta(offset, offset_delta)
-    _check_plot_path(plot_path)
-    from simplehands.errors import check_int_range
-    from simplehands.stability.sphere import MAX_FINGERS
+    delta = _common_checks(offset, offset_delta, fingers, plot_path)
     from simplehands.stability.sphere_sweep import sphere_sweep as sweep
 
-    check_int_range("--fingers", fingers, 3, MAX_FINGERS)
     result = sweep(n_fingers=fingers, offset_delta=delta)
     out: dict[str, Any] = result.to_dict()
     if plot_path is not None:
@@ -235,12 +241,7 @@ def basin(
     plot_path: Path | None,
 ) -> None:
     """Basin of attraction of the centred sphere, its lowest barrier (Figs. 6, 7)."""
-    delta = _delta(offset, offset_delta)
-    _check_plot_path(plot_path)
-    from simplehands.errors import check_int_range
-    from simplehands.stability.sphere import MAX_FINGERS
-
-    check_int_range("--fingers", fingers, 3, MAX_FINGERS)
+    delta = _common_checks(offset, offset_delta, fingers, plot_path)
     ratio = _parse_ratio(ratio_text, delta, fingers, 0.0)
     import numpy as np
 
