@@ -71,6 +71,12 @@ class ObjectSpec(Protocol):
     def to_dict(self) -> dict[str, Any]: ...
 
 
+def _set_positive(spec: object, *names: str) -> None:
+    """Validate each named field of a frozen spec as a finite number > 0 (stored as float)."""
+    for name in names:
+        object.__setattr__(spec, name, check_positive(name, getattr(spec, name)))
+
+
 def _readonly(a: FloatArray) -> FloatArray:
     a.setflags(write=False)
     return a
@@ -114,8 +120,7 @@ class Sphere(_Uniform):
     density: float = PLASTIC_DENSITY
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "radius", check_positive("radius", self.radius))
-        object.__setattr__(self, "density", check_positive("density", self.density))
+        _set_positive(self, "radius", "density")
 
     @property
     def name(self) -> str:
@@ -152,9 +157,7 @@ class Cylinder(_Uniform):
     density: float = PLASTIC_DENSITY
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "radius", check_positive("radius", self.radius))
-        object.__setattr__(self, "length", check_positive("length", self.length))
-        object.__setattr__(self, "density", check_positive("density", self.density))
+        _set_positive(self, "radius", "length", "density")
 
     @property
     def name(self) -> str:
@@ -202,7 +205,7 @@ class Box(_Uniform):
             raise ParameterError("size", self.size, "three edge lengths (lx, ly, lz)")
         size = tuple(check_positive("size", x) for x in s)
         object.__setattr__(self, "size", size)
-        object.__setattr__(self, "density", check_positive("density", self.density))
+        _set_positive(self, "density")
 
     @property
     def name(self) -> str:
@@ -240,9 +243,7 @@ class Capsule(_Uniform):
     density: float = PLASTIC_DENSITY
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "radius", check_positive("radius", self.radius))
-        object.__setattr__(self, "length", check_positive("length", self.length))
-        object.__setattr__(self, "density", check_positive("density", self.density))
+        _set_positive(self, "radius", "length", "density")
 
     @property
     def name(self) -> str:
@@ -309,8 +310,7 @@ class Prism(_Uniform):
         # for bit (a second translation would add rounding noise of ~1e-18 m).
         if float(np.max(np.abs(c))) > CENTROID_ATOL * scale:
             object.__setattr__(self, "polygon", self.polygon.translated(-c))
-        object.__setattr__(self, "height", check_positive("height", self.height))
-        object.__setattr__(self, "density", check_positive("density", self.density))
+        _set_positive(self, "height", "density")
 
     @property
     def name(self) -> str:
