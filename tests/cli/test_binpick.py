@@ -78,6 +78,8 @@ def test_the_readable_summary_is_a_table(cache: Path) -> None:
         (("--objects", "cylinder:100"), "objects="),
         (("--attempts", "0"), "--attempts="),
         (("--workers", "-1"), "--workers="),
+        (("--picks-per-bin", "11"), "--picks-per-bin="),
+        (("--table-kind", "best"), "--table-kind="),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(

@@ -76,7 +76,7 @@ def test_same_seed_same_results(tiny: bp.CampaignResult, cache: Path) -> None:
 
 
 def test_the_comparison_uses_identical_bins(cache: Path) -> None:
-    spec = replace(TINY, trials=6)  # two bins of three
+    spec = replace(TINY, trials=6, picks_per_bin=3)  # two bins of three
     res = run_comparison(spec, ("plain", "shake"), cache=cache, workers=0, progress=False)
     first = {
         name: {r["bin"]: r["bin_state"] for r in reversed(r_.records)} for name, r_ in res.items()
@@ -131,12 +131,24 @@ def test_ctrl_c_keeps_the_results_so_far(cache: Path) -> None:
         ({"objects": "sphere:30"}, "--objects"),
         ({"attempts": 0}, "--attempts"),
         ({"trials": 0}, "--trials"),
+        ({"picks_per_bin": 4}, "--picks-per-bin"),
+        ({"picks_per_bin": -1}, "--picks-per-bin"),
     ],
 )
 def test_bad_campaigns_are_refused_before_any_work(kw: dict[str, object], name: str) -> None:
     with pytest.raises(ParameterError) as info:
-        CampaignSpec(**kw)  # type: ignore[arg-type]
+        CampaignSpec(**{"objects": "cylinder:3", **kw})  # type: ignore[arg-type]
     assert info.value.name == name
+
+
+@pytest.mark.parametrize(("picks", "per_bin"), [(None, 5), (0, 10), (3, 3), (10, 10)])
+def test_bins_serve_picks_per_bin_trials(picks: int | None, per_bin: int) -> None:
+    spec = CampaignSpec(objects="cylinder:10", trials=23, picks_per_bin=picks)
+    jobs = bp.bin_jobs(spec, Path("unused"))
+    assert [j.n_trials for j in jobs[:-1]] == [per_bin] * (len(jobs) - 1)
+    assert sum(j.n_trials for j in jobs) == 23
+    assert 0 < jobs[-1].n_trials <= per_bin
+    assert [j.first_trial for j in jobs] == [b * per_bin for b in range(len(jobs))]
 
 
 def test_a_bin_that_fits_is_accepted() -> None:

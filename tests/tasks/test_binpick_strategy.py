@@ -29,6 +29,18 @@ def test_plans_stay_where_the_hand_fits_and_are_seeded(strategy: str) -> None:
         assert all(abs(v) <= LIMIT for v in t.xy)
 
 
+def test_the_mixed_table_draws_the_four_paper_preparations_evenly() -> None:
+    rng = np.random.default_rng(3)
+    plans = [table_plan("mixed", LIMIT, rng=rng) for _ in range(4000)]
+    kinds = np.array([2 * p.shake + p.sweep for p in plans])
+    share = np.bincount(kinds, minlength=4) / len(plans)
+    # Four equal shares of 4000 draws: the standard error is 0.0068; 5 sigma.
+    assert np.all(np.abs(share - 0.25) < 0.035)
+    # Swept grasps go over the heap (x at its end), the others anywhere.
+    assert all(p.xy[0] == -LIMIT for p in plans if p.sweep)
+    assert all(abs(v) <= LIMIT for p in plans for v in p.xy)
+
+
 def test_paper_strategies_prepare_as_named() -> None:
     rng = np.random.default_rng(0)
     prep = {s: plan_attempt(s, [], LIMIT, rng=rng) for s in STRATEGIES[:4]}

@@ -48,6 +48,18 @@ JSON_KEYS = (
     show_default=True,
     help="Bin grasps in each strategy's training table.",
 )
+@click.option(
+    "--picks-per-bin",
+    type=int,
+    default=None,
+    help="Trials a bin serves before a fresh one (default: half its parts; 0: until empty).",
+)
+@click.option(
+    "--table-kind",
+    default="mixed",
+    show_default=True,
+    help="Training table: 'mixed' (one for every strategy) or 'strategy' (its own).",
+)
 @click.option("--threshold", type=float, default=0.9, show_default=True, help="Accept threshold.")
 @click.option("--friction", type=float, default=None, help="Contact friction (scene default).")
 @click.option("--workers", type=int, default=None, help="Worker processes (default: none).")
@@ -96,6 +108,8 @@ def binpick(as_json: bool, **kw: Any) -> None:
         table_samples=kw["table_samples"],
         threshold=kw["threshold"],
         friction=kw["friction"],
+        picks_per_bin=kw["picks_per_bin"],
+        table_kind=kw["table_kind"],
     )
     results = run_comparison(
         replace(spec), strategies, cache=kw["cache"], workers=kw["workers"], progress=not as_json

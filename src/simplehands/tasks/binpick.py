@@ -8,7 +8,8 @@ or the attempt budget is spent. An accepted part leaves the bin and the next tri
 starts on the bin as it is; a rejected grasp drops its parts back in.
 
 Trials run in *bins*: bin ``b`` is dropped from ``SeedSequence(seed, spawn_key=(B, b))``
-and serves as many trials as it has parts (then a new bin is dropped), so the same
+and serves ``picks_per_bin`` trials (by default half its parts; then a new bin is
+dropped, as a half-empty tote is swapped for a full one), so the same
 seed gives the same bins for every strategy (:func:`run_comparison` relies on it) and
 the same results however many worker processes share the bins.
 """
@@ -28,7 +29,12 @@ import numpy as np
 from simplehands.errors import ParameterError
 from simplehands.tables.progress import Progress
 from simplehands.tasks.binpick_score import decision_outcome, summarize
-from simplehands.tasks.binpick_strategy import Observation, check_strategy, plan_attempt
+from simplehands.tasks.binpick_strategy import (
+    TABLE_KINDS,
+    Observation,
+    check_strategy,
+    plan_attempt,
+)
 from simplehands.tasks.binpick_tables import ensure_table, fit_localizer, table_spec
 
 #: First spawn-key entry of campaign bins, so that they never coincide with a grasp
@@ -80,6 +86,15 @@ class CampaignSpec:
     hand : dict
         The hand spec as a dict (``SimpleHandSpec.to_dict()``); empty = the bin design
         ``hands.bin_hand()``. Every attempt runs ``sim.bin_episode()``.
+    picks_per_bin : int, optional
+        Trials a bin serves before a fresh one is dropped (a tote swapped for a full
+        one). ``None``: half its parts, rounded up, so the bin never falls below half
+        full; ``0``: every part, until the bin is empty (the last trials then grasp
+        blindly for one or two parts in a 20 cm tote, far harder than a full bin).
+    table_kind : str
+        ``"mixed"``: one training table shared by every strategy, its grasps after the
+        paper's four preparations drawn evenly (a ``--compare`` builds it once);
+        ``"strategy"``: a table of the strategy's own attempts.
     """
 
     objects: str = "cylinder:10"
@@ -96,6 +111,8 @@ class CampaignSpec:
     n_neighbors: int = 5
     friction: float | None = None
     hand: dict[str, Any] = field(default_factory=dict)
+    picks_per_bin: int | None = None
+    table_kind: str = "mixed"
 
     def __post_init__(self) -> None:
         check_strategy(self.strategy)
@@ -115,8 +132,25 @@ class CampaignSpec:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                 raise ParameterError(name, v, "an integer >= 1")
-        check_bin(self.objects, self.friction)
+        if self.table_kind not in TABLE_KINDS:
+            raise ParameterError("--table-kind", self.table_kind, " or ".join(TABLE_KINDS))
+        scene = check_bin(self.objects, self.friction)
+        ppb = self.picks_per_bin
+        if ppb is not None:
+            n_parts = sum(n for _, n in scene.objects)
+            if isinstance(ppb, bool) or not isinstance(ppb, int) or not 0 <= ppb <= n_parts:
+                raise ParameterError(
+                    "--picks-per-bin", ppb, f"an integer from 0 (until empty) to {n_parts}"
+                )
         object.__setattr__(self, "hand", dict(self.hand))
+
+    @property
+    def bin_trials(self) -> int:
+        """Trials one bin serves (see ``picks_per_bin``)."""
+        n_parts = sum(n for _, n in check_bin(self.objects, self.friction).objects)
+        if self.picks_per_bin is None:
+            return -(-n_parts // 2)
+        return self.picks_per_bin or n_parts
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -314,10 +348,8 @@ def _run_bin_job(job: _Bin) -> list[dict[str, Any]]:
 
 
 def bin_jobs(spec: CampaignSpec, table_path: Path) -> list[_Bin]:
-    """The campaign's bins: as many trials each as the bin holds parts."""
-    from simplehands.geometry.catalog import parse_object_counts
-
-    per_bin = sum(n for _, n in parse_object_counts(spec.objects))
+    """The campaign's bins: ``spec.bin_trials`` trials each (the last one fewer)."""
+    per_bin = spec.bin_trials
     n_bins = -(-spec.trials // per_bin)
     return [
         _Bin(spec, str(table_path), b, b * per_bin, min(per_bin, spec.trials - b * per_bin))
@@ -355,7 +387,7 @@ def prepare_table(
 ) -> tuple[Path, dict[str, Any]]:
     """Build or reuse the strategy's table; returns its folder and a description."""
     tspec = table_spec(
-        spec.strategy,
+        spec.strategy if spec.table_kind == "strategy" else "mixed",
         objects=spec.objects,
         samples=spec.table_samples,
         seed=spec.table_seed,

@@ -178,19 +178,30 @@ def _adaptive(
     return Plan(False, False, (float(x), float(y)))
 
 
+#: The training tables a campaign's localizer can learn from: one shared table whose
+#: grasps mix the paper's four preparations, or the strategy's own.
+TABLE_KINDS = ("mixed", "strategy")
+
+
 def table_plan(
     strategy: str, limit: float, *, rng: np.random.Generator, heap_x: float | None = None
 ) -> Plan:
     """The preparation and spot of one training grasp for ``strategy``'s localizer.
 
     The localizer must learn from grasps made as the strategy makes them (the same
-    preparation). For ``adaptive``, which mixes three kinds of attempts, each training
-    grasp draws one of them with equal weight.
+    preparation). ``"mixed"`` draws one of the paper's four preparations with equal
+    weight, so that one table serves every strategy (the encoders depend on how a part
+    is held, not on how the bin was prepared); ``adaptive``, which mixes three kinds of
+    attempts, draws one of them with equal weight.
     """
+    hx = -limit if heap_x is None else heap_x
+    if strategy == "mixed":
+        kind = PAPER_STRATEGIES[int(rng.integers(len(PAPER_STRATEGIES)))]
+        return plan_attempt(kind, [], limit, rng=rng, heap_x=hx)
     check_strategy(strategy)
     if strategy != "adaptive":
         return plan_attempt(strategy, [], limit, rng=rng, heap_x=heap_x)
-    kind = int(rng.integers(3))
-    if kind == 0:
-        return Plan(True, True, _heap_spot(limit, -limit if heap_x is None else heap_x, rng))
-    return Plan(kind == 1, False, _random_spot(limit, rng))
+    kind_i = int(rng.integers(3))
+    if kind_i == 0:
+        return Plan(True, True, _heap_spot(limit, hx, rng))
+    return Plan(kind_i == 1, False, _random_spot(limit, rng))

@@ -1,10 +1,12 @@
 """The grasp tables a bin-picking localizer learns from, built once and cached.
 
-The localizer must learn from grasps in clutter made the way the strategy makes them
-(issue 6): each strategy's table is a ``dynamic``-style bin table whose every sample
-drops a fresh bin and makes one attempt (``sim.bin_episode()``, as the campaign's)
-with the strategy's own preparation and grasp spot
-(:func:`~simplehands.tasks.binpick_strategy.table_plan`). These are custom table
+The localizer must learn from grasps in clutter made the way the campaign makes them
+(issue 6): a table is a ``dynamic``-style bin table whose every sample drops a fresh
+bin and makes one attempt (``sim.bin_episode()``, as the campaign's) with a
+preparation and grasp spot from
+:func:`~simplehands.tasks.binpick_strategy.table_plan`: by default one of the paper's
+four preparations at random (``mixed``, one table for every strategy), or the
+strategy's own. These are custom table
 generators (``TableSpec.generator = "simplehands.tasks.binpick_tables:
 shake_sweep"``), so the Parquet storage, the Dask build, resume and the metadata are
 the table layer's own.
@@ -30,8 +32,9 @@ from simplehands.tables.generators.common import base_row, hand_of, objects_of
 from simplehands.tables.spec import TableSpec
 from simplehands.tasks.binpick_strategy import STRATEGIES, check_strategy, table_plan
 
-#: Generator function name of each strategy (module attributes below).
-GENERATOR_OF = {s: s.replace("+", "_") for s in STRATEGIES}
+#: Generator function name of each strategy's own table, and of the shared mixed one
+#: (module attributes below).
+GENERATOR_OF = {s: s.replace("+", "_") for s in (*STRATEGIES, "mixed")}
 
 
 def default_cache() -> Path:
@@ -66,8 +69,10 @@ def table_spec(
     friction: float,
     chunk_size: int = 20,
 ) -> TableSpec:
-    """The spec of ``strategy``'s bin table (``samples`` first attempts on fresh bins)."""
-    check_strategy(strategy)
+    """The spec of ``strategy``'s bin table (``samples`` first attempts on fresh bins);
+    ``strategy="mixed"``: the table shared by every strategy."""
+    if strategy != "mixed":
+        check_strategy(strategy)
     return TableSpec(
         objects=objects,
         scene="bin",
@@ -178,6 +183,11 @@ def sweep(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[
 def shake_sweep(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
     """Table generator: ``shake+sweep`` strategy grasps."""
     return _sample("shake+sweep", spec, sample_id, rng)
+
+
+def mixed(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
+    """Table generator: grasps after one of the paper's four preparations, drawn evenly."""
+    return _sample("mixed", spec, sample_id, rng)
 
 
 def adaptive(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
