@@ -25,14 +25,15 @@ def _lying(yaw: float) -> tuple[float, float, float, float]:
     return (float(q[0]), float(q[1]), float(q[2]), float(q[3]))
 
 
-@pytest.mark.parametrize("yaw_deg", [0, 30, 90])
+@pytest.mark.parametrize("yaw_deg", [12, 60, 96])
 def test_bin_design_captures_a_lying_cylinder_in_the_bin(yaw_deg: int) -> None:
     """Fig. 3's part, lying at the bin centre: the bin design's blind grasp lifts
     exactly it, inside the closed fingers (between the palm and the fingertips).
 
-    Not every yaw captures an isolated cylinder (15, 45 and 60 degrees do not, with
-    hand friction 0.4): these are yaws that do, kept as a regression guard of the
-    design; the rates in clutter are measured by ``benchmarks/capture_rates.py``."""
+    Not every yaw captures an isolated cylinder (of 0, 12, ..., 168 degrees, 0, 36 and
+    144 do not with the five-finger design): these are yaws that do, kept as a
+    regression guard of the design; the rates in clutter are measured by
+    ``benchmarks/capture_rates.py``."""
     cyl = make_object("cylinder")
     r = cyl.radius
     scene = SceneSpec(
@@ -69,7 +70,7 @@ def test_reach_depth_is_reached_where_nothing_blocks() -> None:
 def test_bin_hand_is_a_validated_spec_with_overrides() -> None:
     hand = bin_hand(friction=0.5)
     assert isinstance(hand, SimpleHandSpec)
-    assert hand.friction == 0.5 and hand.n_fingers == 4
+    assert hand.friction == 0.5 and hand.n_fingers == 5
     assert SimpleHandSpec.from_dict(hand.to_dict()) == hand
     ep = bin_episode(press=0.0)
     assert ep.press == 0.0 and ep.reach_depth == bin_episode().reach_depth is not None

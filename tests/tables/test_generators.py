@@ -126,7 +126,7 @@ def test_bin_design_table_records_its_design(tmp_path: Path) -> None:
         friction=friction or 0.0,
     )
     table, loaded = load(build_table(spec, tmp_path / "b", workers=0, progress=False).out_dir)
-    assert loaded.episode["shake"] is True and loaded.hand["n_fingers"] == 4
+    assert loaded.episode["shake"] is True and loaded.hand["n_fingers"] == bin_hand().n_fingers
     assert table.num_rows == 2
-    assert all(len(e) == 4 for e in table.column("encoders").to_pylist())
+    assert all(len(e) == bin_hand().n_fingers for e in table.column("encoders").to_pylist())
     assert all(b is not None for b in table.column("bin_seed").to_pylist())

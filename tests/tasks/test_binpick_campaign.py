@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import replace
 from pathlib import Path
 
@@ -54,13 +55,23 @@ def test_accounting_matches_the_ground_truth(tiny: bp.CampaignResult) -> None:
             assert r["outcome"] == "diverged"
             continue
         one_known = r["n_held"] == 1 and r["true_class"] >= 0
+        # The pose error against the simulator's pose, within the class tolerances.
+        close = (
+            "pose_error_mm" in r
+            and r["pose_error_mm"] <= 1e3 * TINY.class_position_tol
+            and r["pose_error_deg"] <= math.degrees(TINY.class_angle_tol)
+        )
         if r["accept"]:
-            right = one_known and r["pose_class"] == r["true_class"]
+            right = r["n_held"] == 1 and (
+                (one_known and r["pose_class"] == r["true_class"]) or close
+            )
             assert r["outcome"] == ("true_accept" if right else "false_accept")
+            if r["n_held"] == 1:
+                assert "pose_error_mm" in r  # an accepted single part is always measured
         else:
             assert r["outcome"] == ("false_reject" if one_known else "correct_reject")
         assert r["outcome"] == decision_outcome(
-            r["accept"], r["n_held"], r["true_class"], r["pose_class"]
+            r["accept"], r["n_held"], r["true_class"], r["pose_class"], close
         )
     for a, b in itertools.pairwise(recs):
         if a["bin"] == b["bin"] and a["bin_state"] == b["bin_state"]:

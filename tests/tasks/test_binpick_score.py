@@ -44,15 +44,15 @@ def test_the_95_quantile() -> None:
 
 
 def test_every_decision_has_the_outcome_its_definition_gives() -> None:
-    for accept, n_held, true_class, pred in itertools.product(
-        (False, True), (0, 1, 2, 3), (-1, 0, 1), (-1, 0, 1)
+    for accept, n_held, true_class, pred, pose_ok in itertools.product(
+        (False, True), (0, 1, 2, 3), (-1, 0, 1), (-1, 0, 1), (False, True)
     ):
-        out = decision_outcome(accept, n_held, true_class, pred)
+        out = decision_outcome(accept, n_held, true_class, pred, pose_ok)
         one_known = n_held == 1 and true_class >= 0
-        if accept and one_known and pred == true_class:
+        if accept and n_held == 1 and ((one_known and pred == true_class) or pose_ok):
             assert out == "true_accept"
         elif accept:
-            assert out == "false_accept"  # wrong count, unknown pose or wrong class
+            assert out == "false_accept"  # wrong count, or wrong class and pose
         elif one_known:
             assert out == "false_reject"
         else:

@@ -239,21 +239,26 @@ def bin_hand(**overrides: Any) -> SimpleHandSpec:
     SimpleHandSpec
     """
     design: dict[str, Any] = {
-        # (tuned) a fourth finger closes the gaps through which a squeezed part
-        # escapes between two of three fingers (the pickup tool of Fig. 1 has four).
-        "n_fingers": 4,
-        # (tuned) with the palm on a lying part the tips reach the floor at its edge.
-        "finger_length": 0.06,
-        # (tuned) open to vertical: the fingertips land on the floor, not on parts.
-        "open_angle": 0.0,
+        # (tuned) five fingers: no gap wide enough for a squeezed cylinder to escape
+        # between two of them, and an odd count, so no finger pair squeezes a part
+        # straight across (random search over 3-6 fingers: mean P(one held) 0.48 with
+        # 3, 0.58 with 4, 0.70 with 5, 0.67 with 6; docs/derivations/capture.md).
+        "n_fingers": 5,
+        # (tuned) a 134 mm palm: wider than a 60 mm cylinder lying in any direction.
+        "palm_radius": 0.067,
+        # (tuned) long enough to reach under a part the palm rests on.
+        "finger_length": 0.081,
+        # (tuned) open about vertical: the fingertips land on the floor, not on parts.
+        "open_angle": 0.02,
         # (tuned) a slow, gentle close: a fast one hits and throws the parts.
-        "close_time": 1.0,
+        "close_time": 1.5,
         "shaft_damping": 0.1,
         "motor_stiffness": 0.02,
         # (tuned) a light wrist: the pile pushes the hand up instead of being crushed.
-        "wrist_force": 2.0,
-        # (tuned) hand friction: 0.2 held no cylinder in 20 grasps, 0.3 10/40, 0.4 11/20,
-        # 0.5 5/20 (docs/derivations/capture.md): capture costs friction.
-        "friction": 0.4,
+        "wrist_force": 2.6,
+        # (tuned) rubber-like fingertips: capture rises with friction over 0.2-1.2
+        # (the strongest factor of the search, correlation +0.55); 0.7 is where it
+        # levels off without the settle timeouts of stickier hands.
+        "friction": 0.7,
     }
     return SimpleHandSpec(**{**design, **overrides})

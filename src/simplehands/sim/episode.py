@@ -407,14 +407,12 @@ def release(runner: Runner, ep: EpisodeSpec) -> None:
 def bin_episode(**overrides: Any) -> EpisodeSpec:
     """The episode that goes with :func:`simplehands.hands.simple_hand.bin_hand`.
 
-    The wrist aims the palm at ``reach_depth`` = 30 mm above the bin floor whatever it
+    The wrist aims the palm at ``reach_depth`` = 20 mm above the bin floor whatever it
     touches on the way, so the light (force-limited) wrist settles the palm onto the
     parts while the fingertips close along the floor (docs/derivations/capture.md);
     after a sweep the grasp goes 20 mm in from the sweep's end. (tuned)
     """
-    # (tuned) after a sweep the heap spreads under the whole hand; grasping 20 mm in
-    # from the sweep's end (fingertips 25 mm from the wall) held 9/20 cylinders where
-    # the sweep's end held 3/20 and the bin centre 2/20.
-    # (tuned) reach_depth 30 mm: shake+sweep held one cylinder in 10/20 grasps (20 mm:
-    # 8/20), plain grasps 11/20 at both depths.
-    return EpisodeSpec(**{"reach_depth": 0.03, "sweep_grasp_offset": 0.02, **overrides})
+    # (tuned, with the hand of bin_hand() in one random search, docs/derivations/
+    # capture.md) a 20 mm reach depth lets the light wrist settle the palm onto the
+    # parts; after a sweep the grasp goes 20 mm in from the sweep's end.
+    return EpisodeSpec(**{"reach_depth": 0.02, "sweep_grasp_offset": 0.02, **overrides})

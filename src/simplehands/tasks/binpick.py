@@ -309,7 +309,16 @@ def run_bin(
             if att.n_held == 1:
                 held_pose = att.object_poses[int(np.argmax(att.held))]
                 true_class = int(assign_classes(model, held_pose[None, :])[0])
-            outcome = decision_outcome(p["accept"], att.n_held, true_class, p["pose_class"])
+            err = None
+            if p["accept"] and held_pose is not None and np.all(np.isfinite(pred.pose[0])):
+                d, a = pose_error(pred.pose[0], held_pose, model.symmetry)
+                err = (float(d), float(a))
+            pose_ok = err is not None and (
+                err[0] <= spec.class_position_tol and err[1] <= spec.class_angle_tol
+            )
+            outcome = decision_outcome(
+                p["accept"], att.n_held, true_class, p["pose_class"], pose_ok
+            )
             rec |= {
                 "count": p["count"],
                 "pose_class": p["pose_class"],
@@ -319,9 +328,8 @@ def run_bin(
                 "accept": p["accept"],
                 "outcome": outcome,
             }
-            if p["accept"] and held_pose is not None and np.all(np.isfinite(pred.pose[0])):
-                d, a = pose_error(pred.pose[0], held_pose, model.symmetry)
-                rec |= {"pose_error_mm": 1e3 * float(d), "pose_error_deg": math.degrees(float(a))}
+            if err is not None:
+                rec |= {"pose_error_mm": 1e3 * err[0], "pose_error_deg": math.degrees(err[1])}
             back = session.take(att) if p["accept"] else session.put_back()
             rec["sim_time"] = att.sim_time + back
             history.append(Observation(att.xy, p["count"], p["accept"], plan.sweep))

@@ -4,9 +4,17 @@ The simulation knows what the hand really holds, so every accept/reject decision
 the localizer is one of four outcomes:
 
 ``true_accept``
-    Accepted, exactly one part held, and the predicted pose class is its true class.
+    Accepted, exactly one part held, and its pose is known: the predicted pose class
+    is its true class, or the pose estimate is within the pose-class tolerances of
+    the true pose (modulo symmetry). The second clause is the localizer's own
+    ``accept_precision`` (``localize.evaluate``): with friction the held poses form
+    connected regions (Sec. 2), which the clustering cuts into classes at arbitrary
+    seams, and a part estimated within tolerance is placed right whatever side of a
+    seam it lies on.
 ``false_accept``
-    Accepted, but the count or the pose class is wrong (or the pose is none we know).
+    Accepted, but the count is wrong, or the pose is wrong (another class and an
+    estimate beyond tolerance, or a pose no class covers and an estimate beyond
+    tolerance).
 ``correct_reject``
     Rejected a grasp that was not one part in a recognized pose.
 ``false_reject``
@@ -31,12 +39,19 @@ OUTCOMES = ("true_accept", "false_accept", "correct_reject", "false_reject", "di
 Z95 = 1.959963984540054
 
 
-def decision_outcome(accept: bool, n_held: int, true_class: int, predicted_class: int) -> str:
-    """Which of the four outcomes a decision is (see the module docstring)."""
-    pickable = n_held == 1 and true_class >= 0
+def decision_outcome(
+    accept: bool, n_held: int, true_class: int, predicted_class: int, pose_ok: bool = False
+) -> str:
+    """Which of the four outcomes a decision is (see the module docstring).
+
+    ``pose_ok``: the pose estimate is within the class tolerances of the true pose
+    (only meaningful when one part is held).
+    """
+    one = n_held == 1
     if accept:
-        return "true_accept" if pickable and predicted_class == true_class else "false_accept"
-    return "false_reject" if pickable else "correct_reject"
+        right = one and ((true_class >= 0 and predicted_class == true_class) or pose_ok)
+        return "true_accept" if right else "false_accept"
+    return "false_reject" if one and true_class >= 0 else "correct_reject"
 
 
 def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float, float]:
