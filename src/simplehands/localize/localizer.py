@@ -129,6 +129,24 @@ class Localization:
 
 
 @dataclass
+class _Trees:
+    """The two KD-trees of one training set, and how their rows relate.
+
+    ``count_clf`` holds the table rows ``rows``; ``class_clf`` holds the single-object
+    rows ``single`` among them (``None`` if there are none), in the same order.
+    ``to_single`` maps a row of ``count_clf`` to its row in ``class_clf`` (-1 when it
+    is not a single-object grasp), so one query of the count tree also yields the
+    nearest single-object grasps.
+    """
+
+    count_clf: KDTreeClassifier = field(repr=False)
+    rows: NDArray[np.intp] = field(repr=False)
+    class_clf: KDTreeClassifier | None = field(repr=False)
+    single: NDArray[np.intp] = field(repr=False)
+    to_single: NDArray[np.intp] = field(repr=False)
+
+
+@dataclass
 class _Fitted:
     features: NDArray[np.float64]
     counts: NDArray[np.int64]
@@ -138,9 +156,12 @@ class _Fitted:
     representatives: NDArray[np.float64]
     count_map: ConfidenceMap
     accept_map: ConfidenceMap
-    count_clf: KDTreeClassifier = field(repr=False)
-    class_clf: KDTreeClassifier | None = field(repr=False)
-    single: NDArray[np.intp] = field(repr=False)
+    trees: _Trees = field(repr=False)
+
+    @property
+    def single(self) -> NDArray[np.intp]:
+        """Table rows of the single-object grasps."""
+        return self.trees.single
 
 
 class Localizer:
@@ -187,7 +208,6 @@ class Localizer:
         classes = np.full(X.shape[0], -1, dtype=np.int64)
         classes[single] = found.labels
         raw_c, ok_c, raw_a, ok_a = self._out_of_fold(X, counts, classes)
-        count_clf, class_clf = self._classifiers(X, counts, classes, single)
         self._fit = _Fitted(
             features=X,
             counts=counts,
@@ -197,25 +217,28 @@ class Localizer:
             representatives=found.representatives,
             count_map=ConfidenceMap.fit(raw_c, ok_c),
             accept_map=ConfidenceMap.fit(raw_a, ok_a),
-            count_clf=count_clf,
-            class_clf=class_clf,
-            single=single,
+            trees=self._trees(X, counts, classes, np.arange(X.shape[0])),
         )
         return self
 
-    def _classifiers(
+    def _trees(
         self,
         X: NDArray[np.float64],
         counts: NDArray[np.int64],
         classes: NDArray[np.int64],
-        single: NDArray[np.intp],
-    ) -> tuple[KDTreeClassifier, KDTreeClassifier | None]:
+        rows: NDArray[np.intp],
+    ) -> _Trees:
+        """KD-trees over the table rows ``rows`` (all of them, or one fold's training)."""
         k = self.settings.n_neighbors
-        count_clf = KDTreeClassifier(n_neighbors=k).fit(X, counts)
+        count_clf = KDTreeClassifier(n_neighbors=k).fit(X[rows], counts[rows])
+        is_single = counts[rows] == 1
+        single = rows[is_single]
+        to_single = np.full(rows.size, -1, dtype=np.intp)
+        to_single[is_single] = np.arange(single.size)
         class_clf = None
         if single.size:
             class_clf = KDTreeClassifier(n_neighbors=k).fit(X[single], classes[single])
-        return count_clf, class_clf
+        return _Trees(count_clf, rows, class_clf, single, to_single)
 
     def _out_of_fold(
         self, X: NDArray[np.float64], counts: NDArray[np.int64], classes: NDArray[np.int64]
@@ -230,12 +253,12 @@ class Localizer:
         ok_a = np.zeros(n, dtype=bool)
         for f in np.unique(folds):
             test = folds == f
-            train = ~test
-            if not np.any(train):
+            train = np.nonzero(~test)[0]
+            if not train.size:
                 continue
-            single = np.nonzero(train & (counts == 1))[0]
-            cc, pc = self._classifiers(X, counts, classes, single)
-            pred = self._raw_predict(X[test], cc, pc)
+            # Both trees hold this fold's training rows only, so the count vote is out
+            # of fold too, and predict's shared query is reproduced exactly.
+            pred = self._raw_predict(X[test], self._trees(X, counts, classes, train))
             raw_c[test] = pred["count_share"]
             ok_c[test] = pred["count"] == counts[test]
             raw_a[test] = pred["accept_raw"]
@@ -244,34 +267,66 @@ class Localizer:
             )
         return raw_c, ok_c, raw_a, ok_a
 
-    def _raw_predict(
-        self,
-        X: NDArray[np.float64],
-        count_clf: KDTreeClassifier,
-        class_clf: KDTreeClassifier | None,
-    ) -> dict[str, NDArray[Any]]:
-        p_count = np.zeros((X.shape[0], 3))
-        p_count[:, count_clf.classes_] = count_clf.predict_proba_fast(X)
+    @staticmethod
+    def _class_neighbors(
+        X: NDArray[np.float64], count_idx: NDArray[np.intp], trees: _Trees
+    ) -> NDArray[np.intp]:
+        """The k nearest single-object grasps (rows of ``class_clf``) of each query.
+
+        Taken from the count tree's neighbours ``count_idx`` (sorted by distance) where
+        they hold at least k single-object grasps: the first k of those are then the k
+        nearest of all single-object grasps (any nearer one would be among them). The
+        other queries ask ``class_clf`` itself. Same answer as always asking
+        ``class_clf``, up to the order of exact distance ties.
+        """
+        assert trees.class_clf is not None
+        k = min(int(trees.class_clf.n_neighbors), trees.single.size)
+        local = trees.to_single[count_idx]  # (m, k_count), -1: not single
+        is_single = local >= 0
+        enough = np.count_nonzero(is_single, axis=1) >= k
+        out = np.empty((X.shape[0], k), dtype=np.intp)
+        if np.any(enough):
+            sub, sub_single = local[enough], is_single[enough]
+            if not np.all(sub_single[:, :k]):
+                # A stable sort keeps the distance order among the single-object rows.
+                order = np.argsort(~sub_single, axis=1, kind="stable")
+                sub = np.take_along_axis(sub, order, axis=1)
+            out[enough] = sub[:, :k]
+        if not np.all(enough):
+            out[~enough] = trees.class_clf._neighbors(X[~enough])[1]
+        return out
+
+    def _raw_predict(self, X: NDArray[np.float64], trees: _Trees) -> dict[str, NDArray[Any]]:
+        n = X.shape[0]
+        count_clf, class_clf = trees.count_clf, trees.class_clf
+        _, count_idx = count_clf._neighbors(X)
+        p_count = np.zeros((n, 3))
+        p_count[:, count_clf.classes_] = count_clf.proba_from_neighbors(count_idx)
         count = np.argmax(p_count, axis=1)
-        pose_class = np.full(X.shape[0], -1, dtype=np.int64)
-        share = np.zeros(X.shape[0])
-        second = np.zeros(X.shape[0])
-        class_idx = np.zeros((X.shape[0], 0), dtype=np.intp)
-        if class_clf is not None:
-            _, class_idx = class_clf._neighbors(X)
+        pose_class = np.full(n, -1, dtype=np.int64)
+        share = np.zeros(n)
+        second = np.zeros(n)
+        k_class = 0 if class_clf is None else min(int(class_clf.n_neighbors), trees.single.size)
+        class_rows = np.zeros((n, k_class), dtype=np.intp)
+        # The pose class only matters where one object is predicted (elsewhere it is
+        # -1 and the acceptance score 0), so only those queries vote on it.
+        one = np.nonzero(count == 1)[0]
+        if class_clf is not None and one.size:
+            class_idx = self._class_neighbors(X[one], count_idx[one], trees)
             p = class_clf.proba_from_neighbors(class_idx)
             labels = class_clf.classes_
             best = np.argmax(p, axis=1)
-            pose_class = labels[best].astype(np.int64)
-            share = p[np.arange(X.shape[0]), best]
+            pose_class[one] = labels[best]
+            share[one] = p[np.arange(one.size), best]
             real = np.where(labels[None, :] >= 0, p, 0.0)
-            real[np.arange(X.shape[0]), best] = 0.0
-            second = real.max(axis=1) if real.shape[1] else second
-        pose_class = np.where(count == 1, pose_class, -1)
+            real[np.arange(one.size), best] = 0.0
+            if real.shape[1]:
+                second[one] = real.max(axis=1)
+            class_rows[one] = trees.single[class_idx]
         return {
-            "class_neighbors": class_idx,
+            "class_neighbors": class_rows,  # table rows; meaningful where pose_class >= 0
             "count": count,
-            "count_share": p_count[np.arange(X.shape[0]), count],
+            "count_share": p_count[np.arange(n), count],
             "pose_class": pose_class,
             "accept_raw": p_count[:, 1] * share * (pose_class >= 0),
             "second_share": second,
@@ -303,7 +358,7 @@ class Localizer:
         """Localize grasps from their features (n, d) (encoders [+ actuator], rad)."""
         fit = self._fitted
         X = _check_features(features, self.n_features)
-        raw = self._raw_predict(X, fit.count_clf, fit.class_clf)
+        raw = self._raw_predict(X, fit.trees)
         ambiguous = (raw["pose_class"] >= 0) & (
             raw["second_share"] >= self.settings.ambiguity_share
         )
@@ -315,13 +370,16 @@ class Localizer:
             & (confidence >= self.settings.threshold)
         )
         pose = np.full((X.shape[0], 7), np.nan)
-        if fit.class_clf is not None:
-            pose = mean_class_poses(
+        # Only a recognized class has a pose (mean_class_poses gives NaN elsewhere):
+        # average just those rows.
+        has = np.nonzero(raw["pose_class"] >= 0)[0]
+        if has.size:
+            pose[has] = mean_class_poses(
                 fit.poses[:, :3],
                 fit.canonical,
                 fit.classes,
-                fit.single[raw["class_neighbors"]],
-                raw["pose_class"],
+                raw["class_neighbors"][has],
+                raw["pose_class"][has],
             )
         return Localization(
             count=raw["count"].astype(np.int64),
@@ -379,8 +437,6 @@ class Localizer:
         meta = doc["meta"]
         model = cls(LocalizerSettings(**doc["settings"]), symmetry_from_meta(meta), meta)
         X, counts, classes = arrays["features"], arrays["counts"], arrays["classes"]
-        single = np.nonzero(counts == 1)[0]
-        count_clf, class_clf = model._classifiers(X, counts, classes, single)
         model._fit = _Fitted(
             features=X,
             counts=counts,
@@ -390,9 +446,7 @@ class Localizer:
             representatives=arrays["representatives"],
             count_map=ConfidenceMap(arrays["count_map_x"], arrays["count_map_y"]),
             accept_map=ConfidenceMap(arrays["accept_map_x"], arrays["accept_map_y"]),
-            count_clf=count_clf,
-            class_clf=class_clf,
-            single=single,
+            trees=model._trees(X, counts, classes, np.arange(X.shape[0])),
         )
         return model
 
