@@ -62,16 +62,18 @@ def principal_eigenvectors(
     ``numpy.linalg.eigh``. The sign of the result is arbitrary, as eigh's.
     See docs/derivations/localize-perf.md.
     """
-    v = start / np.linalg.norm(start, axis=1, keepdims=True)
-    for _ in range(POWER_ITERATIONS):
-        v = np.matmul(scatter, v[:, :, None])[:, :, 0]
-        v /= np.linalg.norm(v, axis=1, keepdims=True)
-    sv = np.matmul(scatter, v[:, :, None])[:, :, 0]
-    rho = np.einsum("ni,ni->n", v, sv)
-    residual = np.linalg.norm(sv - rho[:, None] * v, axis=1)
-    gap = 2.0 * rho - np.trace(scatter, axis1=1, axis2=2)
-    # Written so that NaN (a zero start vector) also counts as not certified.
-    certified = residual < EIGEN_TOL * np.where(gap > 0.0, gap, 0.0)
+    # A zero start (or S v = 0) gives NaN here, which the certificate rejects.
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v = start / np.linalg.norm(start, axis=1, keepdims=True)
+        for _ in range(POWER_ITERATIONS):
+            v = np.matmul(scatter, v[:, :, None])[:, :, 0]
+            v /= np.linalg.norm(v, axis=1, keepdims=True)
+        sv = np.matmul(scatter, v[:, :, None])[:, :, 0]
+        rho = np.einsum("ni,ni->n", v, sv)
+        residual = np.linalg.norm(sv - rho[:, None] * v, axis=1)
+        gap = 2.0 * rho - np.trace(scatter, axis1=1, axis2=2)
+        # Comparisons with NaN are False: not certified.
+        certified = residual < EIGEN_TOL * np.where(gap > 0.0, gap, 0.0)
     if not np.all(certified):
         bad = ~certified
         v[bad] = np.linalg.eigh(scatter[bad])[1][:, :, -1]

@@ -1,0 +1,61 @@
+"""The certified power iteration that averages quaternions, against numpy's eigh."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from simplehands.localize.poses import EIGEN_TOL, principal_eigenvectors
+
+#: The certificate bounds sin(angle) to the principal eigenvector by EIGEN_TOL; eigh is
+#: itself accurate to ~1e-15 for these well-separated eigenvalues. The distance of two
+#: unit vectors is 2 sin(angle / 2) <= sin(angle) * (1 + tiny), so 2 EIGEN_TOL covers both.
+VECTOR_TOL = 2 * EIGEN_TOL
+#: A principal eigenvector is only defined (for comparison) with a clear top gap.
+MIN_RELATIVE_GAP = 1e-3
+
+
+def _scatter(q: np.ndarray) -> np.ndarray:
+    return np.einsum("nki,nkj->nij", q, q)
+
+
+def _distance_up_to_sign(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.minimum(np.linalg.norm(a - b, axis=1), np.linalg.norm(a + b, axis=1))
+
+
+def _clusters(rng: np.random.Generator, n: int, k: int, spread: float) -> np.ndarray:
+    """n sets of k unit quaternions around random centres, each with a random sign."""
+    q = rng.normal(size=(n, 1, 4)) + spread * rng.normal(size=(n, k, 4))
+    q /= np.linalg.norm(q, axis=2, keepdims=True)
+    return q * np.where(rng.uniform(size=(n, k, 1)) < 0.5, -1.0, 1.0)
+
+
+def test_tight_classes_match_eigh() -> None:
+    rng = np.random.default_rng(0)
+    q = _clusters(rng, 2000, 15, 0.03)
+    S = _scatter(q)
+    # Start from the members sign-aligned to the first one, as mean_class_poses does.
+    sign = np.where(np.einsum("nki,ni->nk", q, q[:, 0]) < 0, -1.0, 1.0)
+    got = principal_eigenvectors(S, np.einsum("nk,nki->ni", sign, q))
+    expected = np.linalg.eigh(S)[1][:, :, -1]
+    np.testing.assert_allclose(np.linalg.norm(got, axis=1), 1.0, atol=1e-15 * 10)
+    assert np.max(_distance_up_to_sign(got, expected)) < VECTOR_TOL
+
+
+def test_spread_sets_and_bad_starts_fall_back_to_eigh() -> None:
+    # Uniformly random orientations: no dominant eigenvalue, the certificate mostly
+    # fails, and the rows that fail must still come out as eigh's answer. A zero start
+    # and a start orthogonal to the answer must not leak NaN or a wrong vector.
+    rng = np.random.default_rng(1)
+    q = _clusters(rng, 500, 6, 10.0)
+    S = _scatter(q)
+    start = rng.normal(size=(500, 4))
+    start[:10] = 0.0
+    got = principal_eigenvectors(S, start)
+    vals, vecs = np.linalg.eigh(S)
+    defined = (vals[:, -1] - vals[:, -2]) > MIN_RELATIVE_GAP * vals[:, -1]
+    assert np.all(np.isfinite(got))
+    assert np.max(_distance_up_to_sign(got[defined], vecs[defined, :, -1])) < VECTOR_TOL
+    # An exactly rank-one scatter started orthogonally: S v = 0, so NaN, so eigh.
+    e = np.array([[1.0, 0.0, 0.0, 0.0]])
+    got1 = principal_eigenvectors(_scatter(e[:, None, :]), np.array([[0.0, 1.0, 0.0, 0.0]]))
+    assert _distance_up_to_sign(got1, e)[0] < VECTOR_TOL
