@@ -1,7 +1,9 @@
 """Localizer queries: KD-tree against the brute-force scan, measured in one run.
 
-Targets (issue 5): one query under 1 ms, 10^4 queries in a batch under 100 ms,
-fitting on 10^5 rows under 10 s. Run: ``python benchmarks/bench_localize.py``.
+Targets (issue 5): one query under 1 ms, 10^4 queries in a batch under 100 ms (the
+kNN core and the whole Localizer), fitting on 10^5 rows under 10 s. Every ratio is
+measured in the same run; the load average is printed because the machine is shared.
+Run: ``python benchmarks/bench_localize.py``.
 """
 
 from __future__ import annotations
@@ -57,6 +59,7 @@ def main() -> None:
         brute_force_proba(X, labels, Q[:200], k), 1
     )
     print(f"machine: {platform.machine()} {platform.processor() or ''} cpus={os.cpu_count()}")
+    print(f"load average at start: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     print(f"table: {n} rows x {d} encoder features, k={k}")
     print(f"fit (build KD-tree)          {t_fit * 1e3:9.1f} ms   (target < 10 s)")
     print(f"single query, checked        {t_single_checked * 1e6:9.1f} us   (target < 1 ms)")
@@ -74,6 +77,24 @@ def main() -> None:
     full_localizer(rng)
 
 
+def brute_force_localize(
+    X: np.ndarray, counts: np.ndarray, classes: np.ndarray, Q: np.ndarray, k: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Count and pose class of every query by full scans of the table (no tree)."""
+    single = np.nonzero(counts == 1)[0]
+    count = np.zeros(Q.shape[0], dtype=np.int64)
+    pose_class = np.full(Q.shape[0], -1, dtype=np.int64)
+    labels = np.unique(classes[single])
+    for i, q in enumerate(Q):
+        d = np.einsum("ij,ij->i", X - q, X - q)
+        count[i] = np.argmax(np.bincount(counts[np.argpartition(d, k)[:k]], minlength=3))
+        if count[i] == 1:
+            near = single[np.argpartition(d[single], k)[:k]]
+            votes = (classes[near][:, None] == labels).sum(axis=0)
+            pose_class[i] = labels[np.argmax(votes)]
+    return count, pose_class
+
+
 def full_localizer(rng: np.random.Generator) -> None:
     """The whole Localizer (count + pose class + pose + calibration) on 10^5 grasps."""
     from simplehands.geometry.catalog import make_object
@@ -89,13 +110,37 @@ def full_localizer(rng: np.random.Generator) -> None:
     quats = np.array([quat_from_axis_angle(a, 1.0) for a in axes])
     poses = np.concatenate([0.002 * rng.normal(size=(n, 3)), quats[kinds]], axis=1)
     sym = make_object("prism345").symmetry
-    model = Localizer(LocalizerSettings(use_actuator=False), sym)
+    settings = LocalizerSettings(use_actuator=False)
+    model = Localizer(settings, sym)
     t_fit = best(lambda: model.fit(X, held, poses), repeat=1)
-    t_one = best(lambda: model.predict(X[:1]), repeat=50)
-    t_batch = best(lambda: model.predict(X[:10_000]), repeat=3)
+    Q = X[:10_000]
+    t_one = best(lambda: model.predict(Q[:1]), repeat=50)
+    t_batch = best(lambda: model.predict(Q), repeat=5)
+    # The part of the old path that the shared query removed: a second tree query of
+    # every row, over the single-object grasps.
+    trees = model._fitted.trees
+    assert trees.class_clf is not None
+    t_count_query = best(lambda: trees.count_clf._neighbors(Q))
+    t_class_query = best(lambda: trees.class_clf._neighbors(Q))  # type: ignore[union-attr]
+    fit = model._fitted
+    k = settings.n_neighbors
+    t_brute = best(lambda: brute_force_localize(X, fit.counts, fit.classes, Q[:200], k), 2) * 50
+    count_bf, class_bf = brute_force_localize(X, fit.counts, fit.classes, Q[:200], k)
+    pred = model.predict(Q[:200])
+    agree = np.mean((pred.count == count_bf) & (pred.pose_class == class_bf))
     print(f"Localizer fit, 10^5 rows (classes, 5-fold calibration) {t_fit:7.2f} s (target < 10 s)")
     print(f"Localizer predict, one grasp      {t_one * 1e3:9.2f} ms   (target < 1 ms)")
     print(f"Localizer predict, 10^4 batch     {t_batch * 1e3:9.1f} ms   (target < 100 ms)")
+    print(
+        f"  of which the count-tree query   {t_count_query * 1e3:9.1f} ms   "
+        f"(the old second, class-tree query: {t_class_query * 1e3:.1f} ms more)"
+    )
+    print(
+        f"Localizer 10^4, brute-force scan  {t_brute * 1e3:9.1f} ms   "
+        f"ratio {t_brute / t_batch:6.1f}x  (extrapolated from 200)"
+    )
+    print(f"agreement (count and class) with the brute-force scan on 200: {agree:.3f}")
+    print(f"load average during the run: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from simplehands.localize.poses import EIGEN_TOL, principal_eigenvectors
+from simplehands.localize.poses import EIGEN_TOL, EIGH_BELOW, principal_eigenvectors
 
 #: The certificate bounds sin(angle) to the principal eigenvector by EIGEN_TOL; eigh is
 #: itself accurate to ~1e-15 for these well-separated eigenvalues. The distance of two
@@ -55,7 +55,15 @@ def test_spread_sets_and_bad_starts_fall_back_to_eigh() -> None:
     defined = (vals[:, -1] - vals[:, -2]) > MIN_RELATIVE_GAP * vals[:, -1]
     assert np.all(np.isfinite(got))
     assert np.max(_distance_up_to_sign(got[defined], vecs[defined, :, -1])) < VECTOR_TOL
-    # An exactly rank-one scatter started orthogonally: S v = 0, so NaN, so eigh.
-    e = np.array([[1.0, 0.0, 0.0, 0.0]])
-    got1 = principal_eigenvectors(_scatter(e[:, None, :]), np.array([[0.0, 1.0, 0.0, 0.0]]))
-    assert _distance_up_to_sign(got1, e)[0] < VECTOR_TOL
+    # Exactly rank-one scatters started orthogonally: S v = 0, so NaN, so eigh.
+    n = 2 * EIGH_BELOW  # a batch large enough to take the power-iteration path
+    e = np.tile([1.0, 0.0, 0.0, 0.0], (n, 1))
+    got1 = principal_eigenvectors(_scatter(e[:, None, :]), np.tile([0.0, 1.0, 0.0, 0.0], (n, 1)))
+    assert np.max(_distance_up_to_sign(got1, e)) < VECTOR_TOL
+
+
+def test_small_batches_are_eigh_exactly() -> None:
+    rng = np.random.default_rng(2)
+    S = _scatter(_clusters(rng, EIGH_BELOW - 1, 15, 0.03))
+    got = principal_eigenvectors(S, np.ones((S.shape[0], 4)))
+    np.testing.assert_array_equal(got, np.linalg.eigh(S)[1][:, :, -1])

@@ -117,8 +117,14 @@ def test_batch_equals_one_by_one(n_query: int) -> None:
     Q = enc[:n_query] + 0.03 * rng.normal(size=(n_query, 3))
     batch = model.predict(Q)
     for i in range(0, n_query, 50):
-        one = model.predict(Q[i])
-        assert one.row(0) == batch.row(i)
+        one, row = model.predict(Q[i]).row(0), batch.row(i)
+        pose_one, pose_row = one.pop("pose"), row.pop("pose")
+        assert one == row
+        # Large batches average poses by the certified power iteration, one grasp by
+        # eigh: equal to POSE_TOL, not bit for bit.
+        np.testing.assert_allclose(
+            np.array(pose_one, dtype=float), np.array(pose_row, dtype=float), atol=POSE_TOL
+        )
 
 
 def test_count_confidence_is_calibrated_out_of_fold() -> None:

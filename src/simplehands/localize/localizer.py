@@ -157,6 +157,12 @@ class _Fitted:
     count_map: ConfidenceMap
     accept_map: ConfidenceMap
     trees: _Trees = field(repr=False)
+    # A contiguous copy of poses[:, :3]: gathering rows from a strided view copies
+    # the whole array first (0.3 ms at 10^5 rows, more than a one-grasp predict).
+    positions: NDArray[np.float64] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.positions = np.ascontiguousarray(self.poses[:, :3])
 
     @property
     def single(self) -> NDArray[np.intp]:
@@ -375,7 +381,7 @@ class Localizer:
         has = np.nonzero(raw["pose_class"] >= 0)[0]
         if has.size:
             pose[has] = mean_class_poses(
-                fit.poses[:, :3],
+                fit.positions,
                 fit.canonical,
                 fit.classes,
                 raw["class_neighbors"][has],

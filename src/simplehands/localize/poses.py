@@ -17,6 +17,9 @@ POWER_ITERATIONS = 3
 #: 1e-12 is ~1e4 float64 epsilons: far below any pose tolerance, and attainable in a
 #: few iterations.
 EIGEN_TOL = 1e-12
+#: Fewer rows than this go straight to eigh: its per-matrix cost is then smaller than
+#: the power iteration's fixed per-call overhead (measured crossover ~32 rows).
+EIGH_BELOW = 32
 
 
 def mean_pose(poses: NDArray[np.float64], symmetry: SymmetryGroup) -> NDArray[np.float64]:
@@ -57,11 +60,14 @@ def principal_eigenvectors(
     quotient rho = v.S v and residual r = |S v - rho v|, the eigenvalue nearest rho is
     within r of it (rho <= lambda_1), and every other eigenvalue is at most
     trace(S) - rho (eigenvalues are >= 0 and sum to the trace). So when
-    gap = 2 rho - trace(S) > 0, Davis-Kahan bounds sin(v, v_1) <= r / gap. Rows whose
-    bound exceeds :data:`EIGEN_TOL` (a spread class, or a poor start) fall back to
-    ``numpy.linalg.eigh``. The sign of the result is arbitrary, as eigh's.
+    gap = 2 rho - trace(S) > 0, sin(v, v_1) <= r / gap. Rows whose bound exceeds
+    :data:`EIGEN_TOL` (a spread class, or a poor start) fall back to
+    ``numpy.linalg.eigh``, as do batches under :data:`EIGH_BELOW` rows. The sign of
+    the result is arbitrary, as eigh's.
     See docs/derivations/localize-perf.md.
     """
+    if scatter.shape[0] < EIGH_BELOW:
+        return np.asarray(np.linalg.eigh(scatter)[1][:, :, -1])
     # A zero start (or S v = 0) gives NaN here, which the certificate rejects.
     with np.errstate(invalid="ignore", divide="ignore"):
         v = start / np.linalg.norm(start, axis=1, keepdims=True)
