@@ -44,3 +44,21 @@ def test_isotonic_map_is_calibrated_out_of_sample() -> None:
     curve = reliability_curve(p, correct[10000:])
     assert curve["ece"][0] < 0.02
     assert np.all(np.diff(cmap.y) >= 0)
+
+
+def test_large_batches_are_answered_in_the_callers_order() -> None:
+    # Batches from PARALLEL_BATCH rows on are queried sorted (and threaded); the
+    # neighbours must come back row for row as a full scan finds them.
+    from simplehands.localize.knn import PARALLEL_BATCH
+
+    rng = np.random.default_rng(3)
+    X = rng.normal(size=(400, 3))
+    y = (X[:, 0] > 0).astype(int)
+    clf = KDTreeClassifier(n_neighbors=5, scale=True).fit(X, y)
+    Q = rng.normal(size=(PARALLEL_BATCH + 100, 3))
+    dist, idx = clf._neighbors(Q)
+    Zx, Zq = X / clf.scale_, Q / clf.scale_
+    d = np.linalg.norm(Zq[:, None, :] - Zx[None, :, :], axis=2)
+    np.testing.assert_array_equal(idx, np.argsort(d, axis=1)[:, :5])
+    # Same distances to rounding (the tree and the scan sum squares differently).
+    np.testing.assert_allclose(dist, np.sort(d, axis=1)[:, :5], rtol=1e-12)
