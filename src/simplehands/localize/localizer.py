@@ -9,6 +9,11 @@ nearest neighbours in encoder space (KD-trees):
    "not a recognized pose").
 3. *Pose*: the mean pose, modulo symmetry, of the neighbours in that class.
 
+One query of the count tree answers all three where the nearest grasps include enough
+single-object ones (they are then exactly the nearest of those); the single-object tree
+is asked only for the remaining one-object queries (issue 5; the argument is in
+docs/derivations/localize-perf.md).
+
 Every prediction carries a calibrated confidence — the probability, learned from
 out-of-fold predictions on the training table, that "one object in this pose class"
 is right — and an ambiguity flag where two pose classes share the neighbourhood. A
