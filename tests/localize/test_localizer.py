@@ -12,7 +12,7 @@ from simplehands.geometry.catalog import make_object
 from simplehands.geometry.poses import pose_error
 from simplehands.geometry.rotations import quat_from_axis_angle, quat_multiply
 from simplehands.localize.classes import find_pose_classes
-from simplehands.localize.localizer import Localizer, LocalizerSettings
+from simplehands.localize.localizer import Localizer, LocalizerSettings, assign_classes
 
 BOX = make_object("box")
 
@@ -171,3 +171,33 @@ def test_confidence_is_calibrated_on_a_held_out_table() -> None:
     assert 0.2 < pred.confidence.mean() < 0.95  # not a trivial, all-certain case
     curve = reliability_curve(pred.confidence, right)
     assert curve["ece"][0] < 0.05
+
+
+def test_calibration_scores_what_evaluation_scores() -> None:
+    """The acceptance confidence is calibrated on what evaluation scores as right: one
+    object held and its true class predicted, the true class being the one
+    ``assign_classes`` names (a pose clustering left out takes the class of the
+    nearest clustered pose within TRUTH_RADIUS tolerance units). Poses 0.8 units off
+    in position and angle (1.13 units: outside DBSCAN's unit ball, a noise point)
+    and 1.5 units off in position are read as the core's class and are right; one
+    2.5 units off is of no class and wrong."""
+    s = LocalizerSettings(n_neighbors=7, use_actuator=False, min_class_size=5)
+    sym = make_object("box").symmetry
+    rng = np.random.default_rng(4)
+    n_core = 40
+    poses = np.zeros((n_core + 3, 7))
+    poses[:, 3] = 1.0
+    poses[:n_core, :3] = 1e-5 * rng.normal(size=(n_core, 3))
+    poses[n_core, :3] = (0.8 * s.position_tol, 0.0, 0.0)
+    poses[n_core, 3:] = quat_from_axis_angle(np.array([0.0, 0.0, 1.0]), 0.8 * s.angle_tol)
+    poses[n_core + 1, :3] = (1.5 * s.position_tol, 0.0, 0.0)
+    poses[n_core + 2, :3] = (2.5 * s.position_tol, 0.0, 0.0)
+    # The same encoder readings for all: the outliers are read as the core's class.
+    X = 0.5 + 1e-4 * rng.normal(size=(n_core + 3, 3))
+    model = Localizer(s, sym).fit(X, np.ones(n_core + 3, dtype=np.int64), poses)
+    fit = model._fitted
+    assert np.all(fit.classes[n_core:] == -1)  # noise points of the clustering
+    assert assign_classes(model, poses[n_core:]).tolist() == [0, 0, -1]
+    _, _, raw_a, ok_a = model._out_of_fold(X, fit.counts, fit.classes, poses, fit.canonical)
+    assert np.all(raw_a > 0)  # every row is read as one object of the core class
+    assert ok_a.tolist() == [True] * (n_core + 2) + [False]

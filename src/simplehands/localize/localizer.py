@@ -34,6 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from simplehands._atomic import atomic_path
 from simplehands.errors import ParameterError, SimpleHandsError
+from simplehands.geometry.poses import pose_error
 from simplehands.localize.calibration import ConfidenceMap
 from simplehands.localize.classes import find_pose_classes
 from simplehands.localize.knn import KDTreeClassifier
@@ -103,7 +104,9 @@ class Localization:
     pose_class : (n,) int
         Predicted pose class, -1 when not one object or not a recognized pose.
     confidence : (n,) float
-        Calibrated probability that "one object, in ``pose_class``" is right.
+        Calibrated probability that "one object, in ``pose_class``" is right: one
+        object held, and in that class or estimated within the class tolerances of
+        its pose (the criterion of ``localize.evaluate``).
     ambiguous : (n,) bool
         Two pose classes overlap here.
     accept : (n,) bool
@@ -218,13 +221,14 @@ class Localizer:
         )
         classes = np.full(X.shape[0], -1, dtype=np.int64)
         classes[single] = found.labels
-        raw_c, ok_c, raw_a, ok_a = self._out_of_fold(X, counts, classes)
+        canonical = canonical_quats(poses, self.symmetry)
+        raw_c, ok_c, raw_a, ok_a = self._out_of_fold(X, counts, classes, poses, canonical)
         self._fit = _Fitted(
             features=X,
             counts=counts,
             classes=classes,
             poses=poses,
-            canonical=canonical_quats(poses, self.symmetry),
+            canonical=canonical,
             representatives=found.representatives,
             count_map=ConfidenceMap.fit(raw_c, ok_c),
             accept_map=ConfidenceMap.fit(raw_a, ok_a),
@@ -252,9 +256,40 @@ class Localizer:
         return _Trees(count_clf, rows, class_clf, single, to_single)
 
     def _out_of_fold(
-        self, X: NDArray[np.float64], counts: NDArray[np.int64], classes: NDArray[np.int64]
+        self,
+        X: NDArray[np.float64],
+        counts: NDArray[np.int64],
+        classes: NDArray[np.int64],
+        poses: NDArray[np.float64],
+        canonical: NDArray[np.float64],
     ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.float64], NDArray[np.bool_]]:
+        """Out-of-fold raw scores and whether each was right, for the calibration maps.
+
+        An acceptance is right when one object is held and either its true class (as
+        :func:`assign_classes` names it) is predicted or the pose estimate is within
+        the class tolerances of its pose (modulo symmetry): the criterion
+        ``localize.evaluate`` and the bin-picking score apply, so the calibrated
+        confidence is the probability of exactly that.
+        """
         n = X.shape[0]
+        positions = np.ascontiguousarray(poses[:, :3])
+        # Each grasp's true class as evaluation names it (``assign_classes``): its own
+        # cluster, or, for a pose clustering left out (noise), the class of the
+        # nearest clustered pose within TRUTH_RADIUS tolerance units.
+        truth = classes.copy()
+        s = self.settings
+        labelled = np.nonzero((counts == 1) & (classes >= 0))[0]
+        noise = np.nonzero((counts == 1) & (classes < 0))[0]
+        if noise.size:
+            truth[noise] = _nearest_class(
+                poses[labelled],
+                classes[labelled],
+                poses[noise],
+                self.symmetry,
+                s.position_tol,
+                s.angle_tol,
+                TRUTH_RADIUS,
+            )
         folds = np.random.default_rng(self.settings.seed).permutation(n) % min(
             self.settings.calibration_folds, max(n, 2)
         )
@@ -273,9 +308,26 @@ class Localizer:
             raw_c[test] = pred["count_share"]
             ok_c[test] = pred["count"] == counts[test]
             raw_a[test] = pred["accept_raw"]
-            ok_a[test] = (
-                (counts[test] == 1) & (pred["pose_class"] == classes[test]) & (classes[test] >= 0)
-            )
+            rows = np.nonzero(test)[0]
+            one = counts[rows] == 1
+            right = one & (pred["pose_class"] == truth[rows]) & (truth[rows] >= 0)
+            has = np.nonzero(one & (pred["pose_class"] >= 0) & ~right)[0]
+            if has.size:
+                est = mean_class_poses(
+                    positions,
+                    canonical,
+                    classes,
+                    pred["class_neighbors"][has],
+                    pred["pose_class"][has],
+                )
+                true = poses[rows[has]]
+                fine = np.all(np.isfinite(est), axis=1) & np.all(np.isfinite(true), axis=1)
+                close = np.zeros(has.size, dtype=bool)
+                if np.any(fine):
+                    dist, ang = pose_error(est[fine], true[fine], self.symmetry)
+                    close[fine] = (dist <= s.position_tol) & (ang <= s.angle_tol)
+                right[has] = close
+            ok_a[test] = right
         return raw_c, ok_c, raw_a, ok_a
 
     @staticmethod
@@ -479,26 +531,53 @@ def _check_features(features: ArrayLike, n_features: int | None = None) -> NDArr
     return X
 
 
-def assign_classes(model: Localizer, poses: ArrayLike, *, radius: float = 2.0) -> NDArray[np.int64]:
+#: A pose within this many tolerance units of a classified training pose is in that
+#: pose's class (``assign_classes``), the truth that evaluation scores against.
+TRUTH_RADIUS = 2.0
+
+
+def assign_classes(
+    model: Localizer, poses: ArrayLike, *, radius: float = TRUTH_RADIUS
+) -> NDArray[np.int64]:
     """True pose class of poses (n, 7) by the nearest training pose (modulo symmetry).
 
     A pose farther than ``radius`` tolerance units (see :mod:`classes`) from every
     classified training pose is "not a recognized pose" (-1); NaN rows give -1.
     """
+    fit = model._fitted
+    s = model.settings
+    known = fit.single[fit.classes[fit.single] >= 0]
+    return _nearest_class(
+        fit.poses[known],
+        fit.classes[known],
+        np.asarray(poses, dtype=np.float64).reshape(-1, 7),
+        model.symmetry,
+        s.position_tol,
+        s.angle_tol,
+        radius,
+    )
+
+
+def _nearest_class(
+    known_poses: NDArray[np.float64],
+    known_labels: NDArray[np.int64],
+    poses: NDArray[np.float64],
+    symmetry: Any,
+    position_tol: float,
+    angle_tol: float,
+    radius: float,
+) -> NDArray[np.int64]:
+    """The label of the nearest of ``known_poses`` within ``radius`` units, else -1."""
     from scipy.spatial import cKDTree
 
     from simplehands.localize.classes import pose_features
 
-    fit = model._fitted
-    s = model.settings
-    p = np.asarray(poses, dtype=np.float64).reshape(-1, 7)
-    out = np.full(p.shape[0], -1, dtype=np.int64)
-    known = fit.single[fit.classes[fit.single] >= 0]
-    ok = np.all(np.isfinite(p), axis=1)
-    if known.size == 0 or not np.any(ok):
+    out = np.full(poses.shape[0], -1, dtype=np.int64)
+    ok = np.all(np.isfinite(poses), axis=1)
+    if known_poses.shape[0] == 0 or not np.any(ok):
         return out
-    kw = {"position_tol": s.position_tol, "angle_tol": s.angle_tol}
-    tree = cKDTree(pose_features(fit.poses[known], model.symmetry, **kw))
-    dist, idx = tree.query(pose_features(p[ok], model.symmetry, **kw), k=1)
-    out[ok] = np.where(dist <= radius, fit.classes[known][idx], -1)
+    kw = {"position_tol": position_tol, "angle_tol": angle_tol}
+    tree = cKDTree(pose_features(known_poses, symmetry, **kw))
+    dist, idx = tree.query(pose_features(poses[ok], symmetry, **kw), k=1)
+    out[ok] = np.where(dist <= radius, known_labels[idx], -1)
     return out
