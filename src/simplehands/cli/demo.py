@@ -19,7 +19,7 @@ from simplehands.cli.output import emit, json_option
 DEMO_OBJECTS = "cylinder:10"
 DEMO_TRIALS = 20
 DEMO_ATTEMPTS = 4
-DEMO_TABLE_SAMPLES = 100
+DEMO_TABLE_SAMPLES = 300  # one mixed table serves every strategy
 
 
 @click.command()
@@ -75,7 +75,8 @@ def demo(out_dir: Path, workers: int, cache: Path | None, no_binpick: bool, as_j
             results,
             out_dir / "binpick",
             header=f"simplehands demo: {spec.objects}, {spec.trials} trials, budget "
-            f"{spec.attempts} attempts, seed {spec.seed}, tables of {spec.table_samples}",
+            f"{spec.attempts} attempts, seed {spec.seed}, a training table of "
+            f"{spec.table_samples} grasps",
         )
         result["binpick"] = {name: r.summary for name, r in results.items()}
         result["binpick_report"] = str(report)
