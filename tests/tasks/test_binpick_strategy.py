@@ -8,6 +8,7 @@ import pytest
 from simplehands.errors import ParameterError
 from simplehands.tasks.binpick_strategy import (
     HEAP_CANDIDATES,
+    MEMORY,
     STRATEGIES,
     Observation,
     parse_compare,
@@ -54,29 +55,41 @@ def test_paper_strategies_prepare_as_named() -> None:
     assert moved.xy[0] == -0.01
 
 
-def test_adaptive_reacts_to_what_the_encoders_said() -> None:
+def test_adaptive_sweeps_and_avoids_the_empty_spots_of_the_heap() -> None:
     rng = np.random.default_rng(1)
-    spot = (0.005, -0.004)
-    two = plan_attempt("adaptive", [Observation(spot, 2, False)], LIMIT, rng=rng)
-    assert (two.shake, two.sweep, two.xy) == (True, False, spot)
-    one = plan_attempt("adaptive", [Observation(spot, 1, False)], LIMIT, rng=rng)
-    assert (one.shake, one.sweep, one.xy) == (False, False, spot)
-    # One empty grasp at a corner: a plain grasp at the opposite corner of the grid.
-    empty = plan_attempt("adaptive", [Observation((LIMIT, LIMIT), 0, False)], LIMIT, rng=rng)
-    assert (empty.shake, empty.sweep) == (False, False)
-    assert empty.xy == (pytest.approx(-LIMIT), pytest.approx(-LIMIT))
-    # Two empty grasps in a row: heap the parts up and grasp over the heap.
     hx = -LIMIT + 0.004
-    hist = [Observation((0.0, 0.0), 0, False), Observation((-LIMIT, LIMIT), 0, False)]
-    heap = plan_attempt("adaptive", hist, LIMIT, rng=rng, heap_x=hx)
-    assert (heap.shake, heap.sweep, heap.xy[0]) == (True, True, hx)
-    # Empty grasps at both ends of the heap: its middle next.
+    step = 2 * LIMIT / (HEAP_CANDIDATES - 1)
+    # Whatever the last reading, it shakes, sweeps and grasps over the heap.
+    for count, accepted in ((0, False), (1, False), (2, False), (1, True)):
+        plan = plan_attempt(
+            "adaptive", [Observation((hx, 0.0), count, accepted, True)], LIMIT, rng=rng, heap_x=hx
+        )
+        assert (plan.shake, plan.sweep, plan.xy[0]) == (True, True, hx)
+    # An empty grasp at one end of the heap: the other end next.
+    far = plan_attempt(
+        "adaptive", [Observation((hx, LIMIT), 0, False, True)], LIMIT, rng=rng, heap_x=hx
+    )
+    assert far.xy == (hx, pytest.approx(-LIMIT))
+    # Empty grasps at both ends: the middle.
     hist = [Observation((hx, LIMIT), 0, False, True), Observation((hx, -LIMIT), 0, False, True)]
     mid = plan_attempt("adaptive", hist, LIMIT, rng=rng, heap_x=hx)
-    assert mid.xy == (hx, pytest.approx(0.0, abs=LIMIT / (HEAP_CANDIDATES - 1)))
-    # An accepted grasp is not retried in place.
-    after = plan_attempt("adaptive", [Observation(spot, 1, True)], LIMIT, rng=rng)
-    assert (after.shake, after.sweep) == (False, False)
+    assert mid.xy == (hx, pytest.approx(0.0, abs=step))
+    # A grasp that held something says nothing against its spot: no memory of it.
+    held = [Observation((hx, LIMIT), 1, False, True)]
+    spots = {
+        plan_attempt("adaptive", held, LIMIT, rng=np.random.default_rng(s), heap_x=hx).xy[1]
+        for s in range(40)
+    }
+    assert max(spots) == pytest.approx(LIMIT)  # any spot of the heap, that one included
+    # Only the last MEMORY attempts count.
+    old = [Observation((hx, LIMIT), 0, False, True)] + [
+        Observation((hx, -LIMIT), 1, True, True)
+    ] * MEMORY
+    spots = {
+        plan_attempt("adaptive", old, LIMIT, rng=np.random.default_rng(s), heap_x=hx).xy[1]
+        for s in range(40)
+    }
+    assert max(spots) == pytest.approx(LIMIT)
 
 
 def test_compare_lists() -> None:

@@ -37,7 +37,7 @@ def class_overlaps(model: Localizer, *, min_overlap: float = MIN_OVERLAP) -> lis
     if single.size == 0 or k_classes < 2:
         return []
     k = min(model.settings.n_neighbors, single.size)
-    _, idx = fit.class_clf.tree_.query(fit.features[single], k=k)  # type: ignore[union-attr]
+    _, idx = fit.trees.class_clf.tree_.query(fit.features[single], k=k)  # type: ignore[union-attr]
     idx = idx.reshape(single.size, -1)
     neigh = labels[idx]
     share = np.stack([(neigh == c).mean(axis=1) for c in range(k_classes)], axis=1)

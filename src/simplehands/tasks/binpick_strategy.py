@@ -16,17 +16,14 @@ grasping blindly:
 
 Beyond the paper, ``adaptive`` lets the outcomes of the earlier attempts on this bin —
 as the *localizer* read them from the encoders, never the simulator's truth — choose
-the next preparation and spot ("a variety of motion and perceptual strategies",
-Sec. 1.1). Blind grasps empty the spots they reach, so it remembers where grasps came
-up empty:
-
-* the last grasp held two or more: shake only (spread them), grasp there again;
-* the last grasp held one part in an unrecognized or doubtful pose: no preparation,
-  grasp again where it was (the rejected part was just dropped right there);
-* the last two grasps came up empty: shake and sweep the parts into a heap, grasp
-  over the heap at the spot farthest from the empty grasps there;
-* otherwise (first attempt, after an accept or one empty grasp): a plain grasp at the
-  spot of a 3 x 3 grid farthest from the recent empty grasps.
+where to grasp ("a variety of motion and perceptual strategies", Sec. 1.1). It always
+shakes and sweeps (the paper's best preparation, and in a 750-attempt campaign of the
+bin design the best after every kind of attempt: 31-33 % success after an empty
+grasp, a rejected single part or a first attempt, where a plain grasp in place after
+a rejected single part succeeded in 21 % and a plain first grasp in 21-23 %), and
+grasps over the heap at the spot farthest from the recent grasps there that came up
+empty (the encoders read "nothing held"): a blind grasp that found nothing says the
+heap is thin there.
 """
 
 from __future__ import annotations
@@ -41,10 +38,9 @@ from simplehands.errors import ParameterError
 PAPER_STRATEGIES = ("plain", "shake", "sweep", "shake+sweep")
 STRATEGIES = (*PAPER_STRATEGIES, "adaptive")
 
-#: Candidate spots along the heap the adaptive strategy chooses from.
+#: Candidate spots along the heap the adaptive strategy chooses from, and how many
+#: recent attempts it remembers.
 HEAP_CANDIDATES = 9
-#: Grid of plain-grasp spots per axis, and how many recent attempts it remembers.
-GRID = 3
 MEMORY = 8
 
 
@@ -159,23 +155,11 @@ def _farthest(cands: np.ndarray, empty: np.ndarray, rng: np.random.Generator) ->
 def _adaptive(
     history: list[Observation], limit: float, heap_x: float, rng: np.random.Generator
 ) -> Plan:
-    last = history[-1] if history else None
-    if last is not None and not last.accepted and last.count == 2:
-        return Plan(True, False, last.xy)
-    if last is not None and not last.accepted and last.count == 1:
-        return Plan(False, False, last.xy)
-    recent = history[-MEMORY:]
-    if len(history) >= 2 and all(o.count == 0 for o in history[-2:]):
-        ys = np.linspace(-limit, limit, HEAP_CANDIDATES)
-        heap = np.stack([np.full_like(ys, heap_x), ys], axis=1)
-        empty = np.array([o.xy for o in recent if o.count == 0 and o.swept]).reshape(-1, 2)
-        x, y = _farthest(heap, empty, rng)
-        return Plan(True, True, (float(x), float(y)))
-    g = np.linspace(-limit, limit, GRID)
-    grid = np.stack(np.meshgrid(g, g, indexing="ij"), axis=-1).reshape(-1, 2)
-    empty = np.array([o.xy for o in recent if o.count == 0 and not o.swept]).reshape(-1, 2)
-    x, y = _farthest(grid, empty, rng)
-    return Plan(False, False, (float(x), float(y)))
+    ys = np.linspace(-limit, limit, HEAP_CANDIDATES)
+    heap = np.stack([np.full_like(ys, heap_x), ys], axis=1)
+    empty = np.array([o.xy for o in history[-MEMORY:] if o.count == 0 and o.swept]).reshape(-1, 2)
+    x, y = _farthest(heap, empty, rng)
+    return Plan(True, True, (float(x), float(y)))
 
 
 #: The training tables a campaign's localizer can learn from: one shared table whose
@@ -191,8 +175,7 @@ def table_plan(
     The localizer must learn from grasps made as the strategy makes them (the same
     preparation). ``"mixed"`` draws one of the paper's four preparations with equal
     weight, so that one table serves every strategy (the encoders depend on how a part
-    is held, not on how the bin was prepared); ``adaptive``, which mixes three kinds of
-    attempts, draws one of them with equal weight.
+    is held, not on how the bin was prepared).
     """
     hx = -limit if heap_x is None else heap_x
     if strategy == "mixed":
@@ -201,7 +184,5 @@ def table_plan(
     check_strategy(strategy)
     if strategy != "adaptive":
         return plan_attempt(strategy, [], limit, rng=rng, heap_x=heap_x)
-    kind_i = int(rng.integers(3))
-    if kind_i == 0:
-        return Plan(True, True, _heap_spot(limit, hx, rng))
-    return Plan(kind_i == 1, False, _random_spot(limit, rng))
+    # Every adaptive attempt is shaken and swept; its spots lie along the heap.
+    return Plan(True, True, _heap_spot(limit, hx, rng))
