@@ -72,7 +72,16 @@ def test_localize_fit_predict_eval_ambiguity(tables: tuple[Path, Path], tmp_path
     model = tmp_path / "m.npz"
     code, text = invoke("localize", "fit", str(tables[0]), "--out", str(model), "--json")
     assert code == 0, text
-    assert json.loads(text)["pose_classes"] >= 1
+    classes = json.loads(text)["pose_classes"]
+    assert classes >= 1
+    # Tolerances wider than the hand (10 m, 360 deg): every single grasp is one class.
+    loose = tmp_path / "loose.npz"
+    code, text = invoke(
+        "localize", "fit", str(tables[0]), "--out", str(loose), "--json",
+        "--position-tol", "10", "--angle-tol", "360", "--min-class-size", "1",
+    )  # fmt: skip
+    assert code == 0, text
+    assert json.loads(text)["pose_classes"] == 1
     code, text = invoke(
         "localize",
         "eval",
@@ -142,6 +151,9 @@ def test_localize_fit_predict_eval_ambiguity(tables: tuple[Path, Path], tmp_path
         ),
         (["table", "info", "no/such/dir"], "table"),
         (["table", "build", "--design", "moon", "--out", "x"], "--design"),
+        (["localize", "fit", "no/such", "--out", "m.npz", "--position-tol", "-1"], "position_tol"),
+        (["localize", "ambiguity", "no/such", "--angle-tol", "0"], "angle_tol"),
+        (["localize", "eval", "--train", "a", "--test", "b", "--min-class-size", "0"], "min_class"),
     ],
 )
 def test_bad_input_one_line_exit_2(args: list[str], needle: str, tmp_path: Path) -> None:

@@ -20,13 +20,44 @@ settings_options = [
         show_default=True,
         help="Accept when the calibrated confidence is at least this.",
     ),
+    click.option(
+        "--position-tol",
+        type=float,
+        default=0.003,
+        show_default=True,
+        help="Pose-class tolerance on position, m.",
+    ),
+    click.option(
+        "--angle-tol",
+        type=float,
+        default=10.0,
+        show_default=True,
+        help="Pose-class tolerance on orientation, degrees.",
+    ),
+    click.option(
+        "--min-class-size",
+        type=int,
+        default=5,
+        show_default=True,
+        help="Smallest pose class, in single-object grasps.",
+    ),
 ]
 
 
-def _settings(neighbors: int, threshold: float) -> Any:
+def _settings(
+    neighbors: int, threshold: float, position_tol: float, angle_tol: float, min_class_size: int
+) -> Any:
+    import math
+
     from simplehands.localize.localizer import LocalizerSettings
 
-    return LocalizerSettings(n_neighbors=neighbors, threshold=threshold)
+    return LocalizerSettings(
+        n_neighbors=neighbors,
+        threshold=threshold,
+        position_tol=position_tol,
+        angle_tol=math.radians(angle_tol),
+        min_class_size=min_class_size,
+    )
 
 
 def _with(options: list[Any]) -> Any:
@@ -49,13 +80,14 @@ def _with(options: list[Any]) -> Any:
 )
 @_with(settings_options)
 @json_option
-def fit(table_dir: Path, out_file: Path, neighbors: int, threshold: float, as_json: bool) -> None:
+def fit(table_dir: Path, out_file: Path, as_json: bool, **settings: Any) -> None:
     """Fit a localizer on the grasp table in TABLE_DIR and save it to OUT."""
     from simplehands.localize.from_table import fit_table
     from simplehands.tables.storage import load
 
+    st = _settings(**settings)  # validated before any work
     table, spec = load(table_dir)
-    model = fit_table(table, spec, _settings(neighbors, threshold))
+    model = fit_table(table, spec, st)
     model.save(out_file)
     result = {
         "model": str(out_file),
@@ -136,13 +168,12 @@ def predict(
 def eval_(
     train_dir: Path,
     test_dir: Path,
-    neighbors: int,
-    threshold: float,
     noise: float,
     resolution: float,
     seed: int,
     plot_dir: Path | None,
     as_json: bool,
+    **settings: Any,
 ) -> None:
     """Fit on TRAIN, score on TEST (tables of different seeds)."""
     import numpy as np
@@ -154,9 +185,10 @@ def eval_(
 
     check_nonnegative("--noise", noise)
     check_nonnegative("--resolution", resolution)
+    st = _settings(**settings)
     train, spec = load(train_dir)
     test, _ = load(test_dir)
-    model = fit_table(train, spec, _settings(neighbors, threshold))
+    model = fit_table(train, spec, st)
     check_same_hand(model, test)
     result = evaluate(
         model, test, noise=noise, resolution=resolution, rng=np.random.default_rng(seed)
@@ -192,14 +224,15 @@ def _eval_text(r: dict[str, Any]) -> str:
 @click.argument("table_dir", type=click.Path(path_type=Path))
 @_with(settings_options)
 @json_option
-def ambiguity(table_dir: Path, neighbors: int, threshold: float, as_json: bool) -> None:
+def ambiguity(table_dir: Path, as_json: bool, **settings: Any) -> None:
     """Pose-class pairs of TABLE_DIR that overlap in encoder space, and how much."""
     from simplehands.localize.ambiguity import class_overlaps
     from simplehands.localize.from_table import fit_table
     from simplehands.tables.storage import load
 
+    st = _settings(**settings)
     table, spec = load(table_dir)
-    model = fit_table(table, spec, _settings(neighbors, threshold))
+    model = fit_table(table, spec, st)
     pairs = class_overlaps(model)
     result = {"pose_classes": model.n_classes, "pairs": pairs}
     lines = [f"{model.n_classes} pose classes; overlapping pairs:"]

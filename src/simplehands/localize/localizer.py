@@ -87,6 +87,12 @@ class LocalizerSettings:
             v = getattr(self, name)
             if not (isinstance(v, int | float) and 0.0 <= v <= 1.0):
                 raise ParameterError(name, v, "a number in [0, 1]")
+        for name in ("position_tol", "angle_tol"):
+            v = getattr(self, name)
+            if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
+                raise ParameterError(name, v, "a finite number > 0")
+        if not (isinstance(self.min_class_size, int) and self.min_class_size >= 1):
+            raise ParameterError("min_class_size", self.min_class_size, "an integer >= 1")
         if not (isinstance(self.calibration_folds, int) and self.calibration_folds >= 2):
             raise ParameterError("calibration_folds", self.calibration_folds, "an integer >= 2")
 
