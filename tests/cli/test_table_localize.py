@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
@@ -171,3 +172,47 @@ def test_predict_wrong_length_exit_2(tables: tuple[Path, Path], tmp_path: Path) 
     assert proc.returncode == 2 and "--encoders" in proc.stderr
     proc = run("localize", "predict", str(tmp_path / "nope.npz"), "--encoders", "1")
     assert proc.returncode == 2 and "model" in proc.stderr
+
+
+def test_use_load_needs_a_table_that_recorded_it(tables: tuple[Path, Path], tmp_path: Path) -> None:
+    # Refined tables have no wrist load: one line naming the column, exit 2, no model.
+    proc = run("localize", "fit", str(tables[0]), "--out", str(tmp_path / "m.npz"), "--use-load")
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    assert "wrist_load" in proc.stderr and not (tmp_path / "m.npz").exists()
+
+
+def test_predict_with_the_load(tmp_path: Path) -> None:
+    """A dynamic bin table records the load; a model fitted with it asks for --load."""
+    from simplehands.geometry import make_object
+    from simplehands.tables.storage import load
+
+    out = tmp_path / "bin"
+    code, text = invoke(
+        *("table", "build", "--objects", "cylinder:3", "--scene", "bin", "--design", "bin"),
+        *("--samples", "12", "--chunk-size", "6", "--workers", "0", "--out", str(out), "--json"),
+    )
+    assert code == 0, text
+    table, _ = load(out)
+    loads = np.array(table.column("wrist_load").to_pylist(), dtype=float)
+    held = np.array(table.column("n_held").to_pylist())
+    assert np.all(np.isfinite(loads))
+    # Nothing held: no load; k parts held: about k part weights (9.81 m/s^2).
+    weight = make_object("cylinder").mass * 9.81
+    assert np.all(np.abs(loads[held == 0]) < 0.1 * weight)
+    assert np.all(np.abs(loads[held > 0] / held[held > 0] - weight) < 0.1 * weight)
+    assert np.any(held == 1), "a 12-grasp bin table of this design holds some single parts"
+    model = tmp_path / "m.npz"
+    code, text = invoke(
+        "localize", "fit", str(out), "--out", str(model), "--use-load", "--min-class-size", "1"
+    )
+    assert code == 0, text
+    enc = [a for v in table.column("encoders").to_pylist()[0] for a in ("--encoders", str(v))]
+    act = str(table.column("actuator").to_pylist()[0])
+    proc = run("localize", "predict", str(model), *enc, "--actuator", act)
+    assert proc.returncode == 2 and "--load" in proc.stderr
+    code, text = invoke(
+        "localize", "predict", str(model), *enc, "--actuator", act, "--load", str(loads[0]),
+        "--json",
+    )  # fmt: skip
+    assert code == 0, text
+    assert json.loads(text)["count"] in (0, 1, 2)

@@ -201,3 +201,47 @@ def test_calibration_scores_what_evaluation_scores() -> None:
     _, _, raw_a, ok_a = model._out_of_fold(X, fit.counts, fit.classes, poses, fit.canonical)
     assert np.all(raw_a > 0)  # every row is read as one object of the core class
     assert ok_a.tolist() == [True] * (n_core + 2) + [False]
+
+
+def test_the_wrist_load_tells_a_stacked_pair_from_one_part() -> None:
+    """A second part stacked inside the hand touches no finger: singles and pairs give
+    the same encoder readings (drawn from one distribution here), and only the load
+    (about m g per part) tells them apart. Without it the count of those grasps is a
+    coin toss; with it every one is counted right."""
+    rng = np.random.default_rng(5)
+    n = 300
+    counts = rng.integers(0, 3, size=n)
+    enc = np.where(counts[:, None] == 0, 1.5, 0.6) + 0.05 * rng.normal(size=(n, 3))
+    weight = 0.27  # N, a 27 g part
+    load = counts * weight + 0.005 * rng.normal(size=n)
+    poses = np.zeros((n, 7))
+    poses[:, 3] = 1.0
+    sym = make_object("box").symmetry
+    plain = Localizer(LocalizerSettings(use_actuator=False), sym).fit(enc, counts, poses)
+    loaded = Localizer(LocalizerSettings(use_actuator=False, use_load=True), sym).fit(
+        np.column_stack([enc, load]), counts, poses
+    )
+    assert loaded._fitted.load_unit == pytest.approx(weight, rel=0.05)
+    test_counts = np.repeat([1, 2], 100)
+    t_enc = 0.6 + 0.05 * rng.normal(size=(200, 3))
+    t_load = test_counts * weight + 0.005 * rng.normal(size=200)
+    acc_plain = np.mean(plain.predict(t_enc).count == test_counts)
+    acc_load = np.mean(loaded.predict(np.column_stack([t_enc, t_load])).count == test_counts)
+    assert acc_load == 1.0
+    assert 0.3 < acc_plain < 0.7  # chance between one and two
+
+
+def test_load_unit_survives_a_round_trip(tmp_path: Path) -> None:
+    rng = np.random.default_rng(6)
+    counts = np.array([0, 1, 1, 2] * 20)
+    X = np.column_stack([rng.normal(size=(80, 3)), 0.3 * counts + 0.01 * rng.normal(size=80)])
+    poses = np.zeros((80, 7))
+    poses[:, 3] = 1.0
+    sym = make_object("box").symmetry
+    model = Localizer(LocalizerSettings(use_actuator=False, use_load=True), sym).fit(
+        X, counts, poses
+    )
+    model.save(tmp_path / "m.npz")
+    again = Localizer.load(tmp_path / "m.npz", lambda meta: sym)
+    assert again._fitted.load_unit == model._fitted.load_unit
+    assert np.array_equal(again.predict(X).count, model.predict(X).count)

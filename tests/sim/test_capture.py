@@ -15,6 +15,11 @@ from simplehands.sim import BIN_FRICTION, EpisodeSpec, SceneSpec, bin_episode, r
 #: The force-limited wrist servo stops within this of its target when nothing blocks
 #: the palm (kp 1000 N/m against the servo's own damping; a few 40 ms chunks).
 DEPTH_TOL = 2e-3
+#: MuJoCo's default gravity (m/s^2), which the scenes keep.
+GRAVITY = 9.81
+#: The settled wrist force equals the held weight up to the settle detector's residual
+#: motion (< 2 mm/s) and the servo's damping: a few percent.
+LOAD_RTOL = 0.05
 
 
 def _lying(yaw: float) -> tuple[float, float, float, float]:
@@ -45,6 +50,8 @@ def test_bin_design_captures_a_lying_cylinder_in_the_bin(yaw_deg: int) -> None:
     out = run_grasp(bin_hand(), scene, rng=np.random.default_rng(0), episode=bin_episode())
     assert out.status == "ok"
     assert out.held.tolist() == [True]
+    # The wrist (at gravity compensation) carries the part's weight once settled.
+    assert out.wrist_load == pytest.approx(cyl.mass * GRAVITY, rel=LOAD_RTOL)
     # Inside the hand: on the palm side (hand z > 0), no farther than the fingertips.
     assert r * 0.5 < out.object_poses[0, 2] < bin_hand().finger_length
 

@@ -168,3 +168,14 @@ def test_a_bin_that_fits_is_accepted() -> None:
     drop_a, _ = bp.bin_rngs(1, 0)
     drop_b, _ = bp.bin_rngs(1, 0)
     assert np.array_equal(drop_a.random(4), drop_b.random(4))
+
+
+def test_a_campaign_can_leave_the_wrist_load_out(cache: Path) -> None:
+    spec = replace(TINY, use_load=False)
+    res = run_campaign(spec, cache=cache, workers=0, progress=False)
+    assert res.summary["attempts"] >= spec.trials
+    model = bp._model(res.table["path"], spec)
+    hand = bp.campaign_hand(spec)
+    assert not model.settings.use_load and model.n_features == hand.n_fingers + 1
+    with_load = bp._model(res.table["path"], TINY)
+    assert with_load.settings.use_load and with_load.n_features == hand.n_fingers + 2

@@ -60,6 +60,11 @@ JSON_KEYS = (
     show_default=True,
     help="Training table: 'mixed' (one for every strategy) or 'strategy' (its own).",
 )
+@click.option(
+    "--no-load",
+    is_flag=True,
+    help="Localize from the encoders and actuator only, not the wrist load.",
+)
 @click.option("--threshold", type=float, default=0.9, show_default=True, help="Accept threshold.")
 @click.option("--friction", type=float, default=None, help="Contact friction (scene default).")
 @click.option("--workers", type=int, default=None, help="Worker processes (default: none).")
@@ -110,6 +115,7 @@ def binpick(as_json: bool, **kw: Any) -> None:
         friction=kw["friction"],
         picks_per_bin=kw["picks_per_bin"],
         table_kind=kw["table_kind"],
+        use_load=not kw["no_load"],
     )
     results = run_comparison(
         replace(spec), strategies, cache=kw["cache"], workers=kw["workers"], progress=not as_json

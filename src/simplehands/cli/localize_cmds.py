@@ -35,6 +35,11 @@ settings_options = [
         help="Pose-class tolerance on orientation, degrees.",
     ),
     click.option(
+        "--use-load",
+        is_flag=True,
+        help="Read the wrist load (N, dynamic tables) as a feature too.",
+    ),
+    click.option(
         "--min-class-size",
         type=int,
         default=5,
@@ -45,7 +50,12 @@ settings_options = [
 
 
 def _settings(
-    neighbors: int, threshold: float, position_tol: float, angle_tol: float, min_class_size: int
+    neighbors: int,
+    threshold: float,
+    position_tol: float,
+    angle_tol: float,
+    min_class_size: int,
+    use_load: bool,
 ) -> Any:
     import math
 
@@ -57,6 +67,7 @@ def _settings(
         position_tol=position_tol,
         angle_tol=math.radians(angle_tol),
         min_class_size=min_class_size,
+        use_load=use_load,
     )
 
 
@@ -115,9 +126,14 @@ def fit(table_dir: Path, out_file: Path, as_json: bool, **settings: Any) -> None
     help="Encoder values, rad (repeat, or give them after the option).",
 )
 @click.option("--actuator", type=float, default=None, help="Actuator coordinate, rad.")
+@click.option("--load", type=float, default=None, help="Wrist load after the withdraw, N.")
 @json_option
 def predict(
-    model_file: Path, encoders: tuple[float, ...], actuator: float | None, as_json: bool
+    model_file: Path,
+    encoders: tuple[float, ...],
+    actuator: float | None,
+    load: float | None,
+    as_json: bool,
 ) -> None:
     """Localize one grasp from its encoder values with the model in MODEL_FILE."""
     from simplehands.errors import ParameterError
@@ -131,7 +147,17 @@ def predict(
                 "--actuator", None, "the actuator coordinate (rad): this model was fitted with it"
             )
         values.append(actuator)
-    n_enc = model.n_features - (1 if model.settings.use_actuator else 0)
+    if model.settings.use_load:
+        if load is None:
+            raise ParameterError(
+                "--load", None, "the wrist load (N): this model was fitted with it"
+            )
+        values.append(load)
+    n_enc = (
+        model.n_features
+        - (1 if model.settings.use_actuator else 0)
+        - (1 if model.settings.use_load else 0)
+    )
     if len(encoders) != n_enc:
         raise ParameterError("--encoders", list(encoders), f"{n_enc} values (one per finger)")
     row = model.predict([values]).row(0)

@@ -49,8 +49,12 @@ def evaluate(
     # Diverged rows have no readings; a settle timeout still leaves encoders to read.
     ok = np.asarray(table.column("status").to_pylist()) != "diverged"
     table = table.filter(pa.array(ok))
-    X = table_features(table, use_actuator=model.settings.use_actuator)
-    X = perturb(X, noise=noise, resolution=resolution, rng=rng)
+    X = table_features(
+        table, use_actuator=model.settings.use_actuator, use_load=model.settings.use_load
+    )
+    # Encoder noise and quantization apply to the angles, not to the load (N).
+    angles = X.shape[1] - (1 if model.settings.use_load else 0)
+    X[:, :angles] = perturb(X[:, :angles], noise=noise, resolution=resolution, rng=rng)
     counts = np.minimum(np.asarray(table.column("n_held").to_pylist(), dtype=np.int64), 2)
     poses = table_poses(table)
     truth = np.where(counts == 1, assign_classes(model, poses), -1)

@@ -18,15 +18,30 @@ def check_columns(table: pa.Table, needed: tuple[str, ...] = REQUIRED) -> None:
         raise SimpleHandsError(f"table lacks the column(s) {', '.join(missing)} a localizer needs")
 
 
-def table_features(table: pa.Table, *, use_actuator: bool) -> NDArray[np.float64]:
-    """(n, d) float, rad: encoder values, plus the actuator coordinate if asked."""
-    check_columns(table, ("encoders",) + (("actuator",) if use_actuator else ()))
+def table_features(
+    table: pa.Table, *, use_actuator: bool, use_load: bool = False
+) -> NDArray[np.float64]:
+    """(n, d) float: encoder values (rad), plus the actuator coordinate (rad) and the
+    wrist load (N, last) if asked."""
+    check_columns(
+        table,
+        ("encoders",)
+        + (("actuator",) if use_actuator else ())
+        + (("wrist_load",) if use_load else ()),
+    )
     enc = np.asarray(table.column("encoders").to_pylist(), dtype=np.float64)
     if enc.ndim != 2:
         raise SimpleHandsError("table column encoders has rows of different lengths")
     if use_actuator:
         act = np.asarray(table.column("actuator").to_numpy(zero_copy_only=False), np.float64)
         enc = np.concatenate([enc, act[:, None]], axis=1)
+    if use_load:
+        load = np.asarray(table.column("wrist_load").to_numpy(zero_copy_only=False), np.float64)
+        if not np.all(np.isfinite(load)):
+            raise SimpleHandsError(
+                "table column wrist_load has missing values (only dynamic tables record it)"
+            )
+        enc = np.concatenate([enc, load[:, None]], axis=1)
     return enc
 
 

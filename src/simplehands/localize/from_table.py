@@ -47,7 +47,7 @@ def fit_table(
         settings, object_symmetry(spec.objects, spec.object_overrides), model_meta(table, spec)
     )
     return model.fit(
-        table_features(table, use_actuator=settings.use_actuator),
+        table_features(table, use_actuator=settings.use_actuator, use_load=settings.use_load),
         table.column("n_held").to_pylist(),
         table_poses(table),
     )

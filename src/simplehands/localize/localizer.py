@@ -60,6 +60,13 @@ class LocalizerSettings:
         of the neighbours' votes.
     use_actuator : bool
         Use the actuator coordinate (which a real hand knows) as a feature too.
+    use_load : bool
+        Use the wrist's vertical load after the withdraw (a wrist force sensor: the
+        weight held) as a last feature, in units of the median load of the table's
+        single-object grasps, so that one part weighs about 1 and two about 2: the
+        count then separates grasps the encoders cannot (a second part stacked inside
+        the hand touches no finger). Off by default: the paper's hand has encoders
+        only, and kinematic or refined tables have no load.
     position_tol, angle_tol : float
         Pose-class clustering tolerances (m, rad).
     min_class_size : int
@@ -74,6 +81,7 @@ class LocalizerSettings:
     threshold: float = 0.9
     ambiguity_share: float = 0.25
     use_actuator: bool = True
+    use_load: bool = False
     position_tol: float = 0.003
     angle_tol: float = math.radians(10.0)
     min_class_size: int = 5
@@ -171,6 +179,8 @@ class _Fitted:
     count_map: ConfidenceMap
     accept_map: ConfidenceMap
     trees: _Trees = field(repr=False)
+    # N per feature unit of the wrist-load column (use_load); 1 without it.
+    load_unit: float = 1.0
     # A contiguous copy of poses[:, :3]: gathering rows from a strided view copies
     # the whole array first (0.3 ms at 10^5 rows, more than a one-grasp predict).
     positions: NDArray[np.float64] = field(init=False, repr=False)
@@ -213,6 +223,9 @@ class Localizer:
         """
         X = _check_features(features)
         counts = np.minimum(np.asarray(n_held, dtype=np.int64), 2)
+        load_unit = 1.0
+        if self.settings.use_load:
+            X, load_unit = _scale_load(X, counts)
         poses = np.asarray(final_poses, dtype=np.float64).reshape(-1, 7)
         if counts.shape[0] != X.shape[0] or poses.shape[0] != X.shape[0]:
             raise SimpleHandsError("features, n_held and final_poses must have equal lengths")
@@ -239,6 +252,7 @@ class Localizer:
             count_map=ConfidenceMap.fit(raw_c, ok_c),
             accept_map=ConfidenceMap.fit(raw_a, ok_a),
             trees=self._trees(X, counts, classes, np.arange(X.shape[0])),
+            load_unit=load_unit,
         )
         return self
 
@@ -427,6 +441,9 @@ class Localizer:
         """Localize grasps from their features (n, d) (encoders [+ actuator], rad)."""
         fit = self._fitted
         X = _check_features(features, self.n_features)
+        if self.settings.use_load:
+            X = X.copy()
+            X[:, -1] /= fit.load_unit
         raw = self._raw_predict(X, fit.trees)
         ambiguous = (raw["pose_class"] >= 0) & (
             raw["second_share"] >= self.settings.ambiguity_share
@@ -482,6 +499,7 @@ class Localizer:
                 count_map_y=fit.count_map.y,
                 accept_map_x=fit.accept_map.x,
                 accept_map_y=fit.accept_map.y,
+                load_unit=np.array([fit.load_unit]),
                 settings_json=np.frombuffer(json.dumps(settings).encode(), dtype=np.uint8),
             )
         return final
@@ -516,8 +534,24 @@ class Localizer:
             count_map=ConfidenceMap(arrays["count_map_x"], arrays["count_map_y"]),
             accept_map=ConfidenceMap(arrays["accept_map_x"], arrays["accept_map_y"]),
             trees=model._trees(X, counts, classes, np.arange(X.shape[0])),
+            load_unit=float(arrays["load_unit"][0]) if "load_unit" in arrays else 1.0,
         )
         return model
+
+
+def _scale_load(
+    X: NDArray[np.float64], counts: NDArray[np.int64]
+) -> tuple[NDArray[np.float64], float]:
+    """Divide the last (load, N) column by the median load of the single-object rows."""
+    loads = X[counts == 1, -1]
+    unit = float(np.median(loads)) if loads.size else 0.0
+    if not unit > 0.0:
+        raise SimpleHandsError(
+            "use_load needs single-object grasps with a positive wrist load in the table"
+        )
+    X = X.copy()
+    X[:, -1] /= unit
+    return X, unit
 
 
 def _check_features(features: ArrayLike, n_features: int | None = None) -> NDArray[np.float64]:

@@ -224,8 +224,10 @@ def run_grasp(
         poses = np.full((n, 7), np.nan)
         held = np.zeros(n, bool)
         actuator, contact_points = float("nan"), np.zeros((0, 3))
+        load = float("nan")
     else:
         actuator = physics.actuator_angle()
+        load = physics.wrist_load()
         contact_points = physics.hand_object_contacts()
         encoders = physics.encoders(rng=rng)
         poses = physics.object_poses_in_hand()
@@ -242,6 +244,7 @@ def run_grasp(
         object_names=physics.layout.object_names,
         actuator=actuator,
         contacts=contact_points,
+        wrist_load=load,
     )
 
 

@@ -44,6 +44,9 @@ class GraspOutcome:
         The actuator coordinate (motor shaft) at the end; NaN for ``three-spring``.
     contacts : (k, 3) float, m
         Hand-object contact points at the end, in the hand frame.
+    wrist_load : float, N
+        The wrist's vertical load after the withdraw settled (``Physics.wrist_load``:
+        the weight of what is held); NaN after a divergence.
     """
 
     encoders: NDArray[np.float64]
@@ -57,6 +60,7 @@ class GraspOutcome:
     object_names: tuple[str, ...] = field(default=())
     actuator: float = float("nan")
     contacts: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 3)))
+    wrist_load: float = float("nan")
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "encoders", _readonly(np.asarray(self.encoders, np.float64)))
@@ -92,6 +96,7 @@ class GraspOutcome:
             "object_names": list(self.object_names),
             "actuator": self.actuator,
             "contacts": self.contacts.tolist(),
+            "wrist_load": self.wrist_load,
         }
 
     def same_physics(self, other: GraspOutcome) -> bool:

@@ -308,6 +308,15 @@ class Physics:
             return float("nan")
         return float(self._d.qpos[m.jnt_qposadr[m.joint(SHAFT_JOINT).id]])
 
+    def wrist_load(self) -> float:
+        """Upward force of the approach (z) servo, N: what a wrist force sensor reads.
+
+        The wrist and the hand float at gravity compensation (hands/mjcf.py), so at
+        rest this is the weight of whatever the hand carries (minus any support from
+        below): about m g per held part once the withdraw has settled.
+        """
+        return float(self._d.actuator_force[self._wrist_act[2]])
+
     def hand_object_contacts(self) -> NDArray[np.float64]:
         """(k, 3) hand-object contact points in the hand frame, m."""
         d = self._d

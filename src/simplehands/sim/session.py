@@ -48,6 +48,9 @@ class Attempt:
         the hand spec): what a real hand knows.
     actuator : float, rad
         The actuator coordinate (a real hand reads it too); NaN after a divergence.
+    wrist_load : float, N
+        The wrist's vertical load after the withdraw (a wrist force sensor: the weight
+        of what is held); NaN after a divergence.
     held : (n,) bool
         Truth: which objects of the session's scene are held.
     object_poses : (n, 7) float
@@ -74,6 +77,7 @@ class Attempt:
     xy: tuple[float, float]
     sim_time: float
     steps: int
+    wrist_load: float = float("nan")
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "encoders", _readonly(self.encoders, np.float64))
@@ -91,6 +95,10 @@ class Attempt:
     def features(self) -> NDArray[np.float64]:
         """(N + 1,) float, rad: the encoders and the actuator, as the localizer reads them."""
         return np.append(self.encoders, self.actuator)
+
+    def features_with_load(self) -> NDArray[np.float64]:
+        """(N + 2,) float: the encoders, the actuator (rad) and the wrist load (N)."""
+        return np.append(self.features, self.wrist_load)
 
 
 @dataclass
@@ -221,6 +229,7 @@ class BinSession:
         return Attempt(
             encoders=ph.encoders(rng=rng),
             actuator=ph.actuator_angle(),
+            wrist_load=ph.wrist_load(),
             held=held,
             object_poses=ph.object_poses_in_hand(),
             status=status,

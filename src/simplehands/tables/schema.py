@@ -32,6 +32,12 @@ COLUMNS: tuple[tuple[str, pa.DataType, str, str], ...] = (
     ("encoders", pa.list_(pa.float64()), "rad", "finger joint encoder values, one per finger"),
     ("actuator", pa.float64(), "rad", "actuator coordinate at the end of the grasp"),
     (
+        "wrist_load",
+        pa.float64(),
+        "N",
+        "vertical load on the wrist after the withdraw (the weight held; dynamic only)",
+    ),
+    (
         "encoders_before",
         pa.list_(pa.float64()),
         "rad",

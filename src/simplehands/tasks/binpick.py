@@ -95,6 +95,10 @@ class CampaignSpec:
         ``"mixed"``: one training table shared by every strategy, its grasps after the
         paper's four preparations drawn evenly (a ``--compare`` builds it once);
         ``"strategy"``: a table of the strategy's own attempts.
+    use_load : bool
+        Let the localizer read the wrist's vertical load too (a wrist force sensor:
+        the weight held), which tells a stacked pair from one part where the encoders
+        cannot (``LocalizerSettings.use_load``); ``False``: encoders and actuator only.
     """
 
     objects: str = "cylinder:10"
@@ -113,6 +117,7 @@ class CampaignSpec:
     hand: dict[str, Any] = field(default_factory=dict)
     picks_per_bin: int | None = None
     table_kind: str = "mixed"
+    use_load: bool = True
 
     def __post_init__(self) -> None:
         check_strategy(self.strategy)
@@ -228,6 +233,7 @@ def _model(path: str, spec: CampaignSpec) -> Any:
         angle_tol=spec.class_angle_tol,
         min_class_size=spec.min_class_size,
         n_neighbors=spec.n_neighbors,
+        use_load=spec.use_load,
     )
     key = f"{path}|{settings!r}"
     if key not in _MODELS:
@@ -301,7 +307,10 @@ def run_bin(
                 if on_record:
                     on_record(rec)
                 continue
-            x = att.features if model.n_features == att.features.size else att.encoders
+            if model.settings.use_load:
+                x = att.features_with_load()
+            else:
+                x = att.features if model.n_features == att.features.size else att.encoders
             pred = model.predict(x[None, :])
             p = pred.row(0)
             true_class = -1

@@ -151,6 +151,7 @@ def _sample(
         "grasp_xy_yaw": [att.xy[0], att.xy[1], 0.0],
         "encoders": [float(v) for v in att.encoders],
         "actuator": None if math.isnan(att.actuator) else float(att.actuator),
+        "wrist_load": None if math.isnan(att.wrist_load) else float(att.wrist_load),
         "final_poses": [[float(v) for v in p] for p in poses],
         "held": [bool(h) for h in att.held],
         "n_held": n_held,

@@ -54,6 +54,7 @@ def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict
     row |= {
         "encoders": [float(v) for v in outcome.encoders],
         "actuator": None if math.isnan(outcome.actuator) else float(outcome.actuator),
+        "wrist_load": None if math.isnan(outcome.wrist_load) else float(outcome.wrist_load),
         "final_poses": [[float(v) for v in p] for p in poses],
         "held": [bool(h) for h in outcome.held],
         "n_held": n_held,
