@@ -67,3 +67,21 @@ def test_small_batches_are_eigh_exactly() -> None:
     S = _scatter(_clusters(rng, EIGH_BELOW - 1, 15, 0.03))
     got = principal_eigenvectors(S, np.ones((S.shape[0], 4)))
     np.testing.assert_array_equal(got, np.linalg.eigh(S)[1][:, :, -1])
+
+
+def test_within_tolerance_is_a_box_modulo_symmetry_and_nan_is_never_within() -> None:
+    from simplehands.geometry.catalog import make_object
+    from simplehands.geometry.rotations import quat_from_axis_angle
+    from simplehands.localize.poses import within_tolerance
+
+    sym = make_object("box").symmetry  # D2: half turns about the box axes
+    z = np.array([0.0, 0.0, 1.0])
+    true = np.array([[0.0, 0.0, 0.05, 1.0, 0.0, 0.0, 0.0]] * 5)
+    est = true.copy()
+    est[0, :3] += (0.009, 0.0, 0.0)  # 9 mm: inside 10 mm
+    est[1, :3] += (0.011, 0.0, 0.0)  # 11 mm: outside
+    est[2, 3:] = quat_from_axis_angle(z, np.pi + 0.1)  # a half turn (a symmetry) + 0.1 rad
+    est[3, 3:] = quat_from_axis_angle(z, 0.3)  # 0.3 rad: outside 0.2
+    est[4, 0] = np.nan
+    got = within_tolerance(est, true, sym, 0.01, 0.2)
+    assert got.tolist() == [True, False, True, False, False]

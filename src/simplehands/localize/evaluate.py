@@ -18,6 +18,7 @@ from simplehands.localize.ambiguity import flagged_classes
 from simplehands.localize.calibration import reliability_curve
 from simplehands.localize.features import check_columns, perturb, table_features, table_poses
 from simplehands.localize.localizer import Localizer, assign_classes
+from simplehands.localize.poses import within_tolerance
 
 #: Thresholds of the accuracy-against-coverage curve.
 CURVE_THRESHOLDS = tuple(float(t) for t in np.round(np.linspace(0.0, 0.99, 34), 3))
@@ -65,11 +66,10 @@ def evaluate(
     # A grasp whose true pose lies just outside every training class (an unusual
     # settle) is still localized right when the estimate is within the class
     # tolerances of the truth; the strict class-only rate is reported too.
-    close = np.zeros(counts.size, dtype=bool)
-    sel = (counts == 1) & np.all(np.isfinite(pred.pose), axis=1) & np.all(np.isfinite(poses), 1)
-    if np.any(sel):
-        dist, ang = pose_error(pred.pose[sel], poses[sel], model.symmetry)
-        close[sel] = (dist <= model.settings.position_tol) & (ang <= model.settings.angle_tol)
+    s = model.settings
+    close = (counts == 1) & within_tolerance(
+        pred.pose, poses, model.symmetry, s.position_tol, s.angle_tol
+    )
     right = class_right | close
 
     confusion = np.zeros((3, 3), dtype=np.int64)

@@ -34,11 +34,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from simplehands._atomic import atomic_path
 from simplehands.errors import ParameterError, SimpleHandsError
-from simplehands.geometry.poses import pose_error
 from simplehands.localize.calibration import ConfidenceMap
 from simplehands.localize.classes import find_pose_classes
 from simplehands.localize.knn import KDTreeClassifier
-from simplehands.localize.poses import canonical_quats, mean_class_poses
+from simplehands.localize.poses import canonical_quats, mean_class_poses, within_tolerance
 
 #: Count classes: 0, 1, and 2 meaning "two or more".
 COUNT_CLASSES = (0, 1, 2)
@@ -340,13 +339,9 @@ class Localizer:
                     pred["class_neighbors"][has],
                     pred["pose_class"][has],
                 )
-                true = poses[rows[has]]
-                fine = np.all(np.isfinite(est), axis=1) & np.all(np.isfinite(true), axis=1)
-                close = np.zeros(has.size, dtype=bool)
-                if np.any(fine):
-                    dist, ang = pose_error(est[fine], true[fine], self.symmetry)
-                    close[fine] = (dist <= s.position_tol) & (ang <= s.angle_tol)
-                right[has] = close
+                right[has] = within_tolerance(
+                    est, poses[rows[has]], self.symmetry, s.position_tol, s.angle_tol
+                )
             ok_a[test] = right
         return raw_c, ok_c, raw_a, ok_a
 

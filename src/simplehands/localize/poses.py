@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from simplehands.geometry.poses import canonical_quat
+from simplehands.geometry.poses import canonical_quat, pose_error
 from simplehands.geometry.symmetry import SymmetryGroup
 
 #: Power iterations before the certificate is checked. Neighbours of one pose class
@@ -20,6 +20,29 @@ EIGEN_TOL = 1e-12
 #: Fewer rows than this go straight to eigh: its per-matrix cost is then smaller than
 #: the power iteration's fixed per-call overhead (measured crossover ~32 rows).
 EIGH_BELOW = 32
+
+
+def within_tolerance(
+    estimate: NDArray[np.float64],
+    true: NDArray[np.float64],
+    symmetry: SymmetryGroup,
+    position_tol: float,
+    angle_tol: float,
+) -> NDArray[np.bool_]:
+    """Whether each estimated pose (n, 7) is within the class tolerances of the true one.
+
+    Distance <= ``position_tol`` (m) and angle <= ``angle_tol`` (rad), modulo the
+    symmetry; rows with a NaN on either side are not. This is what evaluation, the
+    localizer's calibration and the bin-picking score count as a right pose.
+    """
+    est = np.asarray(estimate, dtype=np.float64).reshape(-1, 7)
+    tru = np.asarray(true, dtype=np.float64).reshape(-1, 7)
+    out = np.zeros(est.shape[0], dtype=bool)
+    fine = np.all(np.isfinite(est), axis=1) & np.all(np.isfinite(tru), axis=1)
+    if np.any(fine):
+        dist, ang = pose_error(est[fine], tru[fine], symmetry)
+        out[fine] = (dist <= position_tol) & (ang <= angle_tol)
+    return out
 
 
 def mean_pose(poses: NDArray[np.float64], symmetry: SymmetryGroup) -> NDArray[np.float64]:

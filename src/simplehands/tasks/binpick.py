@@ -250,6 +250,7 @@ def run_bin(
     """Run one bin's trials; one record per attempt (see :func:`_record`)."""
     from simplehands.geometry.poses import pose_error
     from simplehands.localize.localizer import assign_classes
+    from simplehands.localize.poses import within_tolerance
     from simplehands.sim.episode import bin_episode
     from simplehands.sim.session import BinSession
 
@@ -319,12 +320,16 @@ def run_bin(
                 held_pose = att.object_poses[int(np.argmax(att.held))]
                 true_class = int(assign_classes(model, held_pose[None, :])[0])
             err = None
+            pose_ok = False
             if p["accept"] and held_pose is not None and np.all(np.isfinite(pred.pose[0])):
                 d, a = pose_error(pred.pose[0], held_pose, model.symmetry)
                 err = (float(d), float(a))
-            pose_ok = err is not None and (
-                err[0] <= spec.class_position_tol and err[1] <= spec.class_angle_tol
-            )
+                s = model.settings
+                pose_ok = bool(
+                    within_tolerance(
+                        pred.pose[:1], held_pose, model.symmetry, s.position_tol, s.angle_tol
+                    )[0]
+                )
             outcome = decision_outcome(
                 p["accept"], att.n_held, true_class, p["pose_class"], pose_ok
             )
