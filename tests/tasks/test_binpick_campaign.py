@@ -73,6 +73,14 @@ def test_accounting_matches_the_ground_truth(tiny: bp.CampaignResult) -> None:
         assert r["outcome"] == decision_outcome(
             r["accept"], r["n_held"], r["true_class"], r["pose_class"], close
         )
+        # The truth behind the score is in the record, for offline re-scoring.
+        assert ("held_pose" in r) == (r["n_held"] == 1)
+        if "held_pose" in r:
+            q = np.asarray(r["held_pose"][3:])
+            assert len(r["held_pose"]) == 7 and abs(np.linalg.norm(q) - 1.0) < 1e-9
+        assert math.isfinite(r["wrist_load"]) and r["wrist_load"] > -0.05
+        if r["n_held"] == 0:
+            assert r["wrist_load"] < 0.05  # N: nothing held weighs nothing
     for a, b in itertools.pairwise(recs):
         if a["bin"] == b["bin"] and a["bin_state"] == b["bin_state"]:
             taken = a["n_held"] if a["accept"] else 0

@@ -247,7 +247,15 @@ def run_bin(
     on_record: Callable[[dict[str, Any]], None] | None = None,
     recorder: Any = None,
 ) -> list[dict[str, Any]]:
-    """Run one bin's trials; one record per attempt (see :func:`_record`)."""
+    """Run one bin's trials; one record (a JSON-ready dict) per attempt.
+
+    A record holds where and how the attempt was made (``bin``, ``trial``,
+    ``attempt``, ``xy``, ``shake``, ``sweep``, ``status``), what the hand read
+    (``encoders``, ``actuator``, ``wrist_load``), what the localizer said (``count``,
+    ``pose_class``, ``confidence``, ``ambiguous``, ``accept``) and the truth it was
+    scored on (``n_in_bin``, ``n_held``, ``true_class``, ``held_pose`` in the hand
+    frame when one part is held, ``outcome``, the pose error of an accepted part).
+    """
     from simplehands.geometry.poses import pose_error
     from simplehands.localize.localizer import assign_classes
     from simplehands.localize.poses import within_tolerance
@@ -295,6 +303,7 @@ def run_bin(
                 "n_held": att.n_held,
                 "encoders": att.encoders.tolist(),
                 "actuator": att.actuator,
+                "wrist_load": att.wrist_load,
             }
             if att.status == "diverged":
                 rec |= {
@@ -342,6 +351,9 @@ def run_bin(
                 "accept": p["accept"],
                 "outcome": outcome,
             }
+            if held_pose is not None:
+                # The truth, kept so that a campaign can be re-scored offline.
+                rec["held_pose"] = [float(v) for v in held_pose]
             if err is not None:
                 rec |= {"pose_error_mm": 1e3 * err[0], "pose_error_deg": math.degrees(err[1])}
             back = session.take(att) if p["accept"] else session.put_back()
