@@ -4,8 +4,9 @@ A measurement script, not a test. Bin picking succeeds at most as often as a gra
 holds exactly one part, so a strategy beyond the paper that is to beat shake+sweep
 by much must raise that capture rate. This script measures it for the bin design and
 for variations that change one thing each: a hand field, an episode field, the shake
-or the sweep, or the wrist yaw of the grasp (``yaw`` in degrees; at 36 deg one of the
-five fingers points at the heap, at 0 the heap meets a gap between two)::
+or the sweep, the wrist yaw of the grasp (``yaw`` in degrees; at 36 deg one of the five fingers
+points at the heap, at 0 the heap meets a gap between two), or where along the heap
+the hand grasps (``y`` in mm; by default uniformly at random along it)::
 
     python benchmarks/capture_variations.py --seeds 200 --workers 2
     python benchmarks/capture_variations.py --seeds 200 --only base,yaw36
@@ -41,10 +42,14 @@ from simplehands.sim.session import BinSession
 from simplehands.tasks.binpick_score import wilson_interval
 
 #: name -> overrides: ``hand`` (bin_hand fields), ``episode`` (bin_episode fields),
-#: ``shake`` / ``sweep`` (keyword arguments of sim.prep's functions), ``yaw`` (deg).
+#: ``shake`` / ``sweep`` (keyword arguments of sim.prep's functions), ``yaw`` (deg),
+#: ``y`` (mm, the grasp's spot along the heap).
 VARIATIONS: dict[str, dict[str, Any]] = {
     "base": {},
     "yaw36": {"yaw": 36.0},
+    "heap y = 0": {"y": 0.0},
+    "heap y = -15 mm": {"y": -15.0},
+    "heap y = +15 mm": {"y": 15.0},
     "sweep 1 pass": {"sweep": {"passes": 1}},
     "sweep 3 passes": {"sweep": {"passes": 3}},
     "sweep clearance 15 mm": {"sweep": {"clearance": 0.015}},
@@ -80,7 +85,8 @@ def grasp(variation: dict[str, Any], seed: int) -> int:
         sweep = {"speed": ep.reach_speed, "grasp_offset": ep.sweep_grasp_offset}
         sweep_bin(runner, **(sweep | variation.get("sweep", {})))
         lim = session.reach_limit
-        xy = (session.heap_x, float(rng.uniform(-lim, lim)))
+        y = float(rng.uniform(-lim, lim))  # drawn always: the same stream either way
+        xy = (session.heap_x, 1e-3 * variation["y"] if "y" in variation else y)
         reach(runner, ep, xy=xy, yaw=math.radians(variation.get("yaw", 0.0)))
         close(runner, ep)
         z_before = session.physics.object_positions()[:, 2].copy()

@@ -22,8 +22,11 @@ bin design the best after every kind of attempt: 31-33 % success after an empty
 grasp, a rejected single part or a first attempt, where a plain grasp in place after
 a rejected single part succeeded in 21 % and a plain first grasp in 21-23 %), and
 grasps over the heap at the spot farthest from the recent grasps there that came up
-empty (the encoders read "nothing held"): a blind grasp that found nothing says the
-heap is thin there.
+empty (the encoders read "nothing held"), on the idea that a blind grasp that found
+nothing says the heap is thin there. Measured since, that idea rarely holds: most
+empty grasps are a part caught and then lost during the lift (docs/derivations/
+capture.md), and with the 4800-grasp table ``adaptive`` (58.5 %) did not beat
+shake+sweep (62.9 %) (README, "Bin picking", "Measured").
 """
 
 from __future__ import annotations

@@ -13,12 +13,13 @@ the table layer's own.
 
 Tables are cached under ``<cache>/<spec digest>-<code digest>``: the spec digest
 covers everything in the spec, and the code digest (a hash of the simulation and hand
-sources) makes a retuned hand or episode build a new table instead of reusing a stale
-one.
+code, docstrings and comments left out) makes a retuned hand or episode build a new
+table instead of reusing a stale one.
 """
 
 from __future__ import annotations
 
+import ast
 import functools
 import hashlib
 import math
@@ -43,9 +44,31 @@ def default_cache() -> Path:
     return Path(root) / "simplehands" / "tables"
 
 
+def code_text(source: str) -> str:
+    """What of a module's source decides what it computes: its syntax tree without
+    docstrings (comments and layout are not in the tree), as text.
+
+    Editing a comment or a docstring then keeps every cached table; any change to
+    the code itself (a number, a name, a statement) changes the text.
+    """
+    tree = ast.parse(source)
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (
+            isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef)
+            and body
+            and isinstance(body[0], ast.Expr)
+            and isinstance(body[0].value, ast.Constant)
+            and isinstance(body[0].value.value, str)
+        ):
+            node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree)
+
+
 @functools.lru_cache(maxsize=1)
 def code_digest() -> str:
-    """SHA-256 (12 hex chars) of the sources that decide a simulated grasp."""
+    """SHA-256 (12 hex chars) of the code (:func:`code_text`) that decides a simulated
+    grasp."""
     import simplehands
 
     root = Path(simplehands.__file__).parent
@@ -55,7 +78,7 @@ def code_digest() -> str:
     files += [root / "tasks" / "binpick_tables.py", root / "tasks" / "binpick_strategy.py"]
     for p in files:
         h.update(p.name.encode())
-        h.update(p.read_bytes())
+        h.update(code_text(p.read_text(encoding="utf-8")).encode())
     return h.hexdigest()[:12]
 
 
