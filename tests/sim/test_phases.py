@@ -19,10 +19,11 @@ from simplehands.sim import (
     physics_for,
     reach,
     release,
+    reopen,
     run_grasp,
     withdraw,
 )
-from simplehands.sim.prep import drop_objects, sweep_bin
+from simplehands.sim.prep import drop_objects, hover_height, sweep_bin
 from simplehands.sim.runner import Runner
 
 R = 0.03  # sphere radius, m
@@ -75,6 +76,25 @@ def test_release_drops_a_held_object_back_into_the_bin() -> None:
         assert touch_floor.tolist() == [True] and touch_hand.tolist() == [False]
         np.testing.assert_allclose(physics.joint_angles(), SimpleHandSpec().open_angle)
         assert physics.wrist_position()[:2].tolist() == [0.0, 0.0]
+
+
+def test_reopen_gives_a_grasp_up_before_the_withdraw() -> None:
+    """Close on the sphere, then give the grasp up: the sphere stays on the floor, the
+    hand is open, clear of it at the hover height, and can grasp it again."""
+    ep = EpisodeSpec()
+    scene = _sphere_bin((0.0, 0.0))
+    physics, runner = _ready(scene, ep)
+    reach(runner, ep, xy=(0.0, 0.0))
+    assert close(runner, ep)
+    assert physics.contacts()[0].tolist() == [True]
+    reopen(runner, ep)
+    touch_hand, touch_floor = physics.contacts()
+    assert touch_hand.tolist() == [False] and touch_floor.tolist() == [True]
+    assert physics.object_positions()[0, 2] == pytest.approx(R, abs=REST_TOL)
+    assert np.allclose(physics.joint_angles(), SimpleHandSpec().open_angle)
+    # At least as high as a fresh hover over what is left (fingertips 10 mm clear).
+    assert physics.wrist_position()[2] >= hover_height(runner) - 2e-3
+    assert _attempt(runner, ep, (0.0, 0.0)).tolist() == [True]
 
 
 def test_a_removed_object_never_touches_the_hand_again() -> None:

@@ -187,3 +187,55 @@ def test_a_campaign_can_leave_the_wrist_load_out(cache: Path) -> None:
     assert not model.settings.use_load and model.n_features == hand.n_fingers + 1
     with_load = bp._model(res.table["path"], TINY)
     assert with_load.settings.use_load and with_load.n_features == hand.n_fingers + 2
+
+
+class _Constant:
+    """A stand-in capture predictor that gives every reading the same P(one held)."""
+
+    def __init__(self, p: float) -> None:
+        self.p = p
+        self.readings: list[np.ndarray] = []
+
+    def p_one(self, enc: np.ndarray) -> np.ndarray:
+        self.readings.append(np.array(enc))
+        return np.array([self.p])
+
+
+def test_regrasp_that_never_gives_up_is_shake_and_sweep(
+    tiny: bp.CampaignResult, cache: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """With a predictor that trusts every close, regrasp makes exactly the attempts of
+    shake+sweep on the same bins; with one that trusts none, every attempt closes
+    1 + MAX_REGRASPS times and the given-up closes cost simulated time."""
+    from simplehands.tasks.binpick_strategy import MAX_REGRASPS, REGRASP_THRESHOLD
+
+    sure = _Constant(REGRASP_THRESHOLD)  # P == threshold: lift
+    monkeypatch.setattr(bp, "_capture", lambda path: sure)
+    spec = replace(TINY, trials=2)
+    res = run_comparison(spec, ("shake+sweep", "regrasp"), cache=cache, workers=0, progress=False)
+    ss, rg = res["shake+sweep"].records, res["regrasp"].records
+    assert [{**r, "strategy": ""} for r in ss] == [{**r, "strategy": ""} for r in rg]
+    assert all(r["closes"] == 1 for r in rg)
+    assert len(sure.readings) == len(rg) and all(e.shape == (5,) for e in sure.readings)
+
+    doubt = _Constant(REGRASP_THRESHOLD - 1e-9)
+    monkeypatch.setattr(bp, "_capture", lambda path: doubt)
+    again = run_campaign(replace(spec, strategy="regrasp"), cache=cache, workers=0, progress=False)
+    ok = [r for r in again.records if r["status"] != "diverged"]
+    assert ok and all(r["closes"] == 1 + MAX_REGRASPS for r in ok)
+    s = again.summary
+    assert s["closes"] == sum(r["closes"] for r in again.records)
+    assert s["success_per_close"] == pytest.approx(s["successes"] / s["closes"])
+    # Three given-up grasps (open, rise, reach, close) take longer than none.
+    assert np.mean([r["sim_time"] for r in ok]) > np.mean([r["sim_time"] for r in ss])
+
+
+def test_regrasp_learns_its_predictor_from_the_table(cache: Path) -> None:
+    spec = replace(TINY, strategy="regrasp", table_kind="strategy", trials=2)
+    res = run_campaign(spec, cache=cache, workers=0, progress=False)
+    cp = bp._capture(res.table["path"])
+    # Every row of regrasp's own table is a shake+sweep grasp with its close recorded.
+    assert cp.n_samples == spec.table_samples
+    from simplehands.tasks.binpick_strategy import MAX_REGRASPS
+
+    assert all(1 <= r["closes"] <= 1 + MAX_REGRASPS for r in res.records)

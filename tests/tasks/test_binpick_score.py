@@ -81,9 +81,18 @@ def test_summary_counts_and_ratios() -> None:
     assert s["pose_error_mm_median"] == pytest.approx(3.0)
     assert s["success_by_attempt"]["1"] == {"attempts": 3, "successes": 1}
     assert s["ci95"] == list(wilson_interval(2, 5))
+    # No record says how often the hand closed: once per attempt.
+    assert s["closes"] == 5 and s["success_per_close"] == pytest.approx(2 / 5)
+    # Grasps given up before the withdraw count as closes, not attempts.
+    recs[0]["closes"], recs[4]["closes"] = 3, 2
+    s = summarize(recs, trials=3)
+    assert s["attempts"] == 5 and s["closes"] == 8
+    assert s["success_per_attempt"] == pytest.approx(2 / 5)
+    assert s["success_per_close"] == pytest.approx(2 / 8)
 
 
 def test_summary_of_nothing_has_no_ratios() -> None:
     s = summarize([], trials=0)
     assert s["success_per_attempt"] is None and s["attempts_per_success"] is None
+    assert s["closes"] == 0 and s["success_per_close"] is None
     assert s["ci95"] == [0.0, 1.0]

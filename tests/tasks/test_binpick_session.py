@@ -65,3 +65,44 @@ def test_only_bins() -> None:
     table = SceneSpec(kind="table", objects=parse_object_counts("cylinder"))
     with pytest.raises(ParameterError):
         BinSession(SimpleHandSpec(), table)
+
+
+def test_a_grasp_given_up_before_the_withdraw_is_made_again_where_asked() -> None:
+    s = BinSession(SimpleHandSpec(), SCENE)
+    rng = np.random.default_rng(3)
+    assert s.fill(rng=rng)
+    lim = s.reach_limit
+    seen: list[np.ndarray] = []
+
+    def again(enc: np.ndarray) -> tuple[float, float] | None:
+        seen.append(np.array(enc))
+        return (0.5 * lim, 1.0) if len(seen) == 1 else None  # once; y clipped
+
+    a = s.attempt((0.0, 0.0), rng=rng, regrasp=again, max_regrasps=3)
+    assert a.closes == 2 and len(seen) == 2
+    # The attempt ends where the second grasp was made, and reports its close.
+    assert a.xy == (0.5 * lim, lim)
+    assert np.array_equal(a.closed_encoders, seen[-1])
+    assert a.closed_encoders.shape == (3,) and np.all(np.isfinite(a.closed_encoders))
+    # The given-up grasp's reopen and second reach take simulated time.
+    s.put_back()
+    b = s.attempt((0.0, 0.0), rng=rng)
+    assert b.closes == 1 and a.sim_time > b.sim_time
+
+
+def test_regrasps_stop_at_the_limit() -> None:
+    s = BinSession(SimpleHandSpec(), SCENE)
+    rng = np.random.default_rng(4)
+    s.fill(rng=rng)
+    calls = []
+
+    def always(enc: np.ndarray) -> tuple[float, float]:
+        calls.append(1)
+        return (0.0, 0.0)
+
+    assert s.attempt((0.0, 0.0), rng=rng, regrasp=always, max_regrasps=2).closes == 3
+    # The last close is never offered for a regrasp beyond the limit.
+    assert len(calls) == 2
+    s.put_back()
+    assert s.attempt((0.0, 0.0), rng=rng, regrasp=always, max_regrasps=0).closes == 1
+    assert len(calls) == 2

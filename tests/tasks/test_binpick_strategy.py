@@ -8,11 +8,13 @@ import pytest
 from simplehands.errors import ParameterError
 from simplehands.tasks.binpick_strategy import (
     HEAP_CANDIDATES,
+    MAX_REGRASPS,
     MEMORY,
     STRATEGIES,
     Observation,
     parse_compare,
     plan_attempt,
+    preparation_name,
     table_plan,
 )
 
@@ -98,3 +100,28 @@ def test_compare_lists() -> None:
     for bad in ("plain,jiggle", "", "plain,plain"):
         with pytest.raises(ParameterError):
             parse_compare(bad)
+
+
+def test_regrasp_shakes_sweeps_and_may_give_its_grasp_up() -> None:
+    rng = np.random.default_rng(5)
+    hx = -LIMIT + 0.004
+    for _ in range(50):
+        p = plan_attempt("regrasp", [], LIMIT, rng=rng, heap_x=hx)
+        assert p.shake and p.sweep and p.xy[0] == hx and abs(p.xy[1]) <= LIMIT
+        assert p.regrasps == MAX_REGRASPS >= 1
+        # Its training grasps are single closes over the heap.
+        t = table_plan("regrasp", LIMIT, rng=rng, heap_x=hx)
+        assert t.shake and t.sweep and t.xy[0] == hx and t.regrasps == 0
+    # No other strategy gives a grasp up.
+    for s in STRATEGIES:
+        if s != "regrasp":
+            assert plan_attempt(s, [], LIMIT, rng=rng).regrasps == 0
+
+
+def test_preparation_names() -> None:
+    assert [preparation_name(a, b) for a in (False, True) for b in (False, True)] == [
+        "none",
+        "sweep",
+        "shake",
+        "shake+sweep",
+    ]

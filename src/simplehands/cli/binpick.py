@@ -22,6 +22,8 @@ JSON_KEYS = (
     "trials",
     "trial_success_rate",
     "attempts_per_success",
+    "closes",
+    "success_per_close",
     "sim_seconds_per_success",
     "outcomes",
     "pose_error_mm_median",

@@ -12,6 +12,7 @@ from simplehands.sim.episode import (
     physics_for,
     reach,
     release,
+    reopen,
     run_grasp,
     withdraw,
 )
@@ -34,6 +35,7 @@ __all__ = [
     "physics_for",
     "reach",
     "release",
+    "reopen",
     "run_grasp",
     "scene_mjcf",
     "withdraw",

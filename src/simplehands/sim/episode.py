@@ -407,6 +407,33 @@ def release(runner: Runner, ep: EpisodeSpec) -> None:
     hover_over_pile(runner, (0.0, 0.0))
 
 
+def reopen(runner: Runner, ep: EpisodeSpec) -> None:
+    """Give up a grasp before the withdraw: open the fingers where they closed, lift
+    the open hand clear of the pile and let whatever it stirred up settle.
+
+    The actuator ramps back to its open command at the closing speed (the fingers
+    open against the soft spring, releasing what they pinched onto the pile); the
+    wrist rises at ``ep.lift_speed`` to the hover height over the highest object;
+    objects get up to ``RELEASE_TIMEOUT`` s to stop touching the hand and
+    ``RELEASE_FALL`` s to land. Then, as in :func:`release`, the empty fingers are put
+    at ``open_angle`` (a set-up move in free space), ready for another :func:`reach`.
+    """
+    ph = runner.physics
+    ramp = ph.start_open()
+    runner.run_for(ramp)
+    ph.stop_actuator()
+    goal = hover_height(runner)
+    ph.set_wrist_velocity(vz=ep.lift_speed)
+    runner.run_until(lambda: ph.wrist_target()[2] >= goal, 10.0)
+    ph.set_wrist_velocity()
+    target = ph.wrist_target()
+    target[2] = goal
+    ph.set_wrist_target(target)
+    runner.run_until(lambda: not ph.contacts()[0].any(), RELEASE_TIMEOUT)
+    runner.run_for(RELEASE_FALL)
+    ph.open_fingers_now()
+
+
 def bin_episode(**overrides: Any) -> EpisodeSpec:
     """The episode that goes with :func:`simplehands.hands.simple_hand.bin_hand`.
 

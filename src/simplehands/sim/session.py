@@ -15,6 +15,7 @@ encoder readings a real hand would have are kept apart from it.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -24,7 +25,15 @@ from numpy.typing import NDArray
 
 from simplehands.errors import ParameterError
 from simplehands.hands.simple_hand import SimpleHandSpec
-from simplehands.sim.episode import EpisodeSpec, close, held_objects, reach, release, withdraw
+from simplehands.sim.episode import (
+    EpisodeSpec,
+    close,
+    held_objects,
+    reach,
+    release,
+    reopen,
+    withdraw,
+)
 from simplehands.sim.physics import Physics
 from simplehands.sim.prep import drop_objects, shake_bin, sweep_bin, sweep_reach
 from simplehands.sim.runner import Diverged, Runner
@@ -66,6 +75,12 @@ class Attempt:
         Simulated time of the attempt: preparation, reach, close and withdraw.
     steps : int
         MuJoCo steps of the attempt.
+    closed_encoders : (N,) float, rad
+        Encoder readings when the (last) close settled, before the withdraw: what the
+        hand knew when it decided to lift; NaN after a divergence.
+    closes : int
+        How many times the hand closed in this attempt: 1, plus one for every grasp
+        given up before the withdraw and made again elsewhere (``regrasp``).
     """
 
     encoders: NDArray[np.float64]
@@ -78,9 +93,12 @@ class Attempt:
     sim_time: float
     steps: int
     wrist_load: float = float("nan")
+    closed_encoders: NDArray[np.float64] = field(default_factory=lambda: np.full(0, np.nan))
+    closes: int = 1
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "encoders", _readonly(self.encoders, np.float64))
+        object.__setattr__(self, "closed_encoders", _readonly(self.closed_encoders, np.float64))
         object.__setattr__(self, "held", _readonly(self.held, bool))
         object.__setattr__(
             self, "object_poses", _readonly(self.object_poses, np.float64).reshape(-1, 7)
@@ -180,18 +198,31 @@ class BinSession:
         shake: bool = False,
         sweep: bool = False,
         rng: np.random.Generator,
+        regrasp: Callable[[NDArray[np.float64]], tuple[float, float] | None] | None = None,
+        max_regrasps: int = 0,
     ) -> Attempt:
         """Prepare (optional shake, then optional sweep), reach at ``xy``, close, withdraw.
 
         ``xy`` is clipped to where the open hand fits in the bin. A divergence in any
         phase returns ``status="diverged"`` with NaN readings and leaves the session
         :attr:`broken` (the caller refills a new bin); it never raises.
+
+        With ``regrasp``, after each close ``regrasp(encoders)`` (the readings when the
+        close settled) may return another spot: the hand then gives this grasp up
+        before the withdraw (:func:`~simplehands.sim.episode.reopen`), reaches there
+        and closes again, at most ``max_regrasps`` times; ``None`` lifts.
         """
         ph, runner, ep = self.physics, self.runner, self.episode
         lim = self.reach_limit
-        at = (float(np.clip(xy[0], -lim, lim)), float(np.clip(xy[1], -lim, lim)))
+
+        def clip(p: tuple[float, float]) -> tuple[float, float]:
+            return (float(np.clip(p[0], -lim, lim)), float(np.clip(p[1], -lim, lim)))
+
+        at = clip(xy)
         t0, s0 = ph.time, runner.steps
         status, detail = "ok", ""
+        closes = 0
+        closed = np.full(self.hand.n_fingers, np.nan)
         try:
             if self.broken:
                 raise Diverged("the bin diverged earlier")
@@ -199,8 +230,17 @@ class BinSession:
                 shake_bin(runner)
             if sweep:
                 sweep_bin(runner, speed=ep.reach_speed, grasp_offset=ep.sweep_grasp_offset)
-            reach(runner, ep, xy=at)
-            if not close(runner, ep):
+            while True:
+                reach(runner, ep, xy=at)
+                settled = close(runner, ep)
+                closes += 1
+                closed = ph.encoders(rng=rng)
+                spot = regrasp(closed) if regrasp is not None and closes <= max_regrasps else None
+                if spot is None:
+                    break
+                reopen(runner, ep)
+                at = clip(spot)
+            if not settled:
                 status, detail = "timeout", "the grasp did not settle"
             z_before = ph.object_positions()[:, 2].copy()
             if not withdraw(runner, ep):
@@ -223,6 +263,8 @@ class BinSession:
                 xy=at,
                 sim_time=ph.time - t0,
                 steps=runner.steps - s0,
+                closed_encoders=np.full(self.hand.n_fingers, np.nan),
+                closes=max(closes, 1),
             )
         held = np.asarray(held, bool).copy()
         held[self.removed] = False
@@ -237,6 +279,8 @@ class BinSession:
             xy=at,
             sim_time=ph.time - t0,
             steps=runner.steps - s0,
+            closed_encoders=closed,
+            closes=closes,
         )
 
     def take(self, attempt: Attempt) -> float:

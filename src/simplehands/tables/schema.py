@@ -11,7 +11,7 @@ from typing import Any
 
 import pyarrow as pa
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2  # 2: preparation, closed_encoders
 
 #: Key of the JSON document (spec, versions) in the schema metadata.
 METADATA_KEY = b"simplehands"
@@ -42,6 +42,18 @@ COLUMNS: tuple[tuple[str, pa.DataType, str, str], ...] = (
         pa.list_(pa.float64()),
         "rad",
         "refine generator: the kinematic encoders before refinement",
+    ),
+    (
+        "preparation",
+        pa.string(),
+        "1",
+        "bin tables: what came before the grasp: none, shake, sweep or shake+sweep",
+    ),
+    (
+        "closed_encoders",
+        pa.list_(pa.float64()),
+        "rad",
+        "bin tables: the encoders when the close settled, before the withdraw",
     ),
     ("final_poses", pa.list_(_POSE), "m, 1", "final pose of every object in the hand frame"),
     ("held", pa.list_(pa.bool_()), "1", "per object: lifted with the hand and touching it"),

@@ -30,9 +30,11 @@ from simplehands.errors import ParameterError
 from simplehands.tables.progress import Progress
 from simplehands.tasks.binpick_score import decision_outcome, summarize
 from simplehands.tasks.binpick_strategy import (
+    REGRASP_THRESHOLD,
     TABLE_KINDS,
     Observation,
     check_strategy,
+    heap_spot,
     plan_attempt,
 )
 from simplehands.tasks.binpick_tables import ensure_table, fit_localizer, table_spec
@@ -221,6 +223,18 @@ class _Bin:
 
 
 _MODELS: dict[str, Any] = {}
+_CAPTURE: dict[str, Any] = {}
+
+
+def _capture(path: str) -> Any:
+    """The capture predictor of a table (``regrasp``), once per process."""
+    if path not in _CAPTURE:
+        from simplehands.localize.capture import CapturePredictor
+        from simplehands.tables.storage import load
+
+        # regrasp's attempts are shaken and swept: learn from such grasps only.
+        _CAPTURE[path] = CapturePredictor.from_table(load(Path(path))[0], preparation="shake+sweep")
+    return _CAPTURE[path]
 
 
 def _model(path: str, spec: CampaignSpec) -> Any:
@@ -287,7 +301,28 @@ def run_bin(
             plan = plan_attempt(
                 spec.strategy, history, session.reach_limit, rng=act_rng, heap_x=session.heap_x
             )
-            att = session.attempt(plan.xy, shake=plan.shake, sweep=plan.sweep, rng=act_rng)
+            regrasp = None
+            if plan.regrasps:
+                capture = _capture(job.table_path)
+                lim, hx = session.reach_limit, session.heap_x
+
+                def regrasp(
+                    enc: Any, capture: Any = capture, lim: float = lim, hx: float = hx
+                ) -> Any:
+                    # Give the grasp up if it will likely not hold one part: try
+                    # another blind spot along the heap.
+                    if capture.p_one(enc)[0] >= REGRASP_THRESHOLD:
+                        return None
+                    return heap_spot(lim, hx, act_rng)
+
+            att = session.attempt(
+                plan.xy,
+                shake=plan.shake,
+                sweep=plan.sweep,
+                rng=act_rng,
+                regrasp=regrasp,
+                max_regrasps=plan.regrasps,
+            )
             rec: dict[str, Any] = {
                 "strategy": spec.strategy,
                 "bin": job.index,
@@ -298,6 +333,7 @@ def run_bin(
                 "sweep": plan.sweep,
                 "status": att.status,
                 "detail": att.detail,
+                "closes": att.closes,
                 "bin_state": state,
                 "n_in_bin": n_in_bin,
                 "n_held": att.n_held,

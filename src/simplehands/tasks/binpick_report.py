@@ -31,6 +31,7 @@ TABLE_COLUMNS = (
     ("ci95", "95% CI (Wilson)", "ci"),
     ("false_accept_rate", "false accepts / accepts", "{:.1%}"),
     ("attempts_per_success", "attempts / success", "{:.2f}"),
+    ("success_per_close", "success / close", "{:.1%}"),
     ("sim_seconds_per_success", "sim s / success", "{:.1f}"),
     ("pose_error_mm_median", "pose err. median (mm)", "{:.2f}"),
     ("pose_error_deg_median", "pose err. median (deg)", "{:.1f}"),

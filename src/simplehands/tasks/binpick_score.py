@@ -83,7 +83,8 @@ def summarize(records: Iterable[Mapping[str, Any]], trials: int) -> dict[str, An
     ----------
     records : iterable of mapping
         One per attempt, with ``outcome``, ``sim_time`` (s), ``trial``,
-        ``attempt`` (1-based within its trial) and, for accepted single parts,
+        ``attempt`` (1-based within its trial), optionally ``closes`` (times the hand
+        closed in the attempt, default 1) and, for accepted single parts,
         ``pose_error_mm`` / ``pose_error_deg``.
     trials : int
         Trials run (a trial may end without any accept).
@@ -94,6 +95,8 @@ def summarize(records: Iterable[Mapping[str, Any]], trials: int) -> dict[str, An
     successes = counts["true_accept"]
     accepts = successes + counts["false_accept"]
     sim_seconds = sum(float(r["sim_time"]) for r in recs)
+    # Every close of the hand, given-up ones (a strategy's regrasps) included.
+    closes = sum(int(r.get("closes", 1)) for r in recs)
     low, high = wilson_interval(successes, attempts)
     mm = sorted(r["pose_error_mm"] for r in recs if r.get("pose_error_mm") is not None)
     deg = sorted(r["pose_error_deg"] for r in recs if r.get("pose_error_deg") is not None)
@@ -115,6 +118,8 @@ def summarize(records: Iterable[Mapping[str, Any]], trials: int) -> dict[str, An
         "false_accept_rate": _ratio(counts["false_accept"], accepts),
         "trial_success_rate": _ratio(trials_done, trials),
         "attempts_per_success": _ratio(attempts, successes),
+        "closes": closes,
+        "success_per_close": _ratio(successes, closes),
         "sim_seconds": sim_seconds,
         "sim_seconds_per_success": _ratio(sim_seconds, successes),
         "outcomes": counts,

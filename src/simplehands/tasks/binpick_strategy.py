@@ -27,6 +27,17 @@ nothing says the heap is thin there. Measured since, that idea rarely holds: mos
 empty grasps are a part caught and then lost during the lift (docs/derivations/
 capture.md), and with the 4800-grasp table ``adaptive`` (58.5 %) did not beat
 shake+sweep (62.9 %) (README, "Bin picking", "Measured").
+
+``regrasp``, also beyond the paper, acts on that finding ("aborting early from the
+encoder trace", issue 6). It shakes, sweeps and grasps over the heap like
+shake+sweep, but before the withdraw it reads the encoders where the close settled:
+if a :class:`~simplehands.localize.capture.CapturePredictor` learned from the
+training table gives that reading less than ``REGRASP_THRESHOLD`` probability of
+ending with one part held, the hand gives the grasp up (opens on the pile, rises)
+and grasps again at another random spot along the heap, at most ``MAX_REGRASPS``
+times; then it lifts and the localizer classifies as for every strategy. An attempt
+is still one withdraw and one decision; its given-up closes are counted (``closes``,
+``success_per_close``) and their time is in ``sim_seconds_per_success``.
 """
 
 from __future__ import annotations
@@ -39,7 +50,16 @@ from simplehands.errors import ParameterError
 
 #: The paper's strategies, then ours.
 PAPER_STRATEGIES = ("plain", "shake", "sweep", "shake+sweep")
-STRATEGIES = (*PAPER_STRATEGIES, "adaptive")
+STRATEGIES = (*PAPER_STRATEGIES, "adaptive", "regrasp")
+
+#: ``regrasp``: give a grasp up before the withdraw when the capture predictor's
+#: P(one part held) is below this, at most ``MAX_REGRASPS`` times per attempt.
+#: (tuned, exploratory, 200 fresh bins of 6-10 cylinders, seeds 2000-2199, with a
+#: predictor fitted on 400 other bins: threshold 0.5 with at most 2 regrasps held one
+#: part in 70.5 % of attempts, 0.6 with at most 3 in 74.0 %, against 56.0 % for
+#: shake+sweep on the same bins; docs/derivations/capture.md)
+REGRASP_THRESHOLD = 0.6
+MAX_REGRASPS = 3
 
 #: Candidate spots along the heap the adaptive strategy chooses from, and how many
 #: recent attempts it remembers.
@@ -70,11 +90,18 @@ class Observation:
 
 @dataclass(frozen=True, slots=True)
 class Plan:
-    """The next attempt: preparation and where to grasp (world xy, m)."""
+    """The next attempt: preparation, where to grasp (world xy, m), and how many
+    times the grasp may be given up and made again before the withdraw."""
 
     shake: bool
     sweep: bool
     xy: tuple[float, float]
+    regrasps: int = 0  # at most this many grasps given up before the withdraw
+
+
+def preparation_name(shake: bool, sweep: bool) -> str:
+    """``none``, ``shake``, ``sweep`` or ``shake+sweep`` (a table's ``preparation``)."""
+    return "+".join(n for n, on in (("shake", shake), ("sweep", sweep)) if on) or "none"
 
 
 def check_strategy(name: str) -> str:
@@ -104,7 +131,8 @@ def _random_spot(limit: float, rng: np.random.Generator) -> tuple[float, float]:
     return (float(x), float(y))
 
 
-def _heap_spot(limit: float, heap_x: float, rng: np.random.Generator) -> tuple[float, float]:
+def heap_spot(limit: float, heap_x: float, rng: np.random.Generator) -> tuple[float, float]:
+    """A blind spot over the heap a sweep leaves (also where ``regrasp`` tries again)."""
     # The sweep leaves the hand over the heap at x = heap_x (sim.prep.sweep_bin); the
     # heap runs along the wall, so only y is blind.
     return (heap_x, float(rng.uniform(-limit, limit)))
@@ -140,9 +168,11 @@ def plan_attempt(
     if strategy == "shake":
         return Plan(True, False, _random_spot(limit, rng))
     if strategy == "sweep":
-        return Plan(False, True, _heap_spot(limit, hx, rng))
+        return Plan(False, True, heap_spot(limit, hx, rng))
     if strategy == "shake+sweep":
-        return Plan(True, True, _heap_spot(limit, hx, rng))
+        return Plan(True, True, heap_spot(limit, hx, rng))
+    if strategy == "regrasp":
+        return Plan(True, True, heap_spot(limit, hx, rng), MAX_REGRASPS)
     return _adaptive(history, limit, hx, rng)
 
 
@@ -185,7 +215,9 @@ def table_plan(
         kind = PAPER_STRATEGIES[int(rng.integers(len(PAPER_STRATEGIES)))]
         return plan_attempt(kind, [], limit, rng=rng, heap_x=hx)
     check_strategy(strategy)
-    if strategy != "adaptive":
+    if strategy not in ("adaptive", "regrasp"):
         return plan_attempt(strategy, [], limit, rng=rng, heap_x=heap_x)
-    # Every adaptive attempt is shaken and swept; its spots lie along the heap.
-    return Plan(True, True, _heap_spot(limit, hx, rng))
+    # Every adaptive or regrasp attempt is shaken and swept; its spots lie along the
+    # heap. A training grasp is one close, never given up: the outcome of every close
+    # is what the capture predictor learns.
+    return Plan(True, True, heap_spot(limit, hx, rng))

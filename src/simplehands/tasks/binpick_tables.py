@@ -31,7 +31,12 @@ import numpy as np
 
 from simplehands.tables.generators.common import base_row, hand_of, objects_of
 from simplehands.tables.spec import TableSpec
-from simplehands.tasks.binpick_strategy import STRATEGIES, check_strategy, table_plan
+from simplehands.tasks.binpick_strategy import (
+    STRATEGIES,
+    check_strategy,
+    preparation_name,
+    table_plan,
+)
 
 #: Generator function name of each strategy's own table, and of the shared mixed one
 #: (module attributes below).
@@ -173,6 +178,8 @@ def _sample(
         "init_pose": None,
         "grasp_xy_yaw": [att.xy[0], att.xy[1], 0.0],
         "encoders": [float(v) for v in att.encoders],
+        "preparation": preparation_name(plan.shake, plan.sweep),
+        "closed_encoders": [float(v) for v in att.closed_encoders],
         "actuator": None if math.isnan(att.actuator) else float(att.actuator),
         "wrist_load": None if math.isnan(att.wrist_load) else float(att.wrist_load),
         "final_poses": [[float(v) for v in p] for p in poses],
@@ -217,3 +224,8 @@ def mixed(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[
 def adaptive(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
     """Table generator: the ``adaptive`` strategy's mix of attempts."""
     return _sample("adaptive", spec, sample_id, rng)
+
+
+def regrasp(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
+    """Table generator: the ``regrasp`` strategy's grasps (each one close, never given up)."""
+    return _sample("regrasp", spec, sample_id, rng)
