@@ -370,14 +370,20 @@ def withdraw(runner: Runner, ep: EpisodeSpec) -> bool:
         False if the settle detector timed out.
     """
     ph = runner.physics
-    goal = ph.wrist_position()[2] + ep.lift_height
+    _rise_to(runner, ep, ph.wrist_position()[2] + ep.lift_height)
+    return _settle(runner, ep, ph.time)
+
+
+def _rise_to(runner: Runner, ep: EpisodeSpec, goal: float) -> None:
+    """Move the wrist's target up at ``ep.lift_speed`` to palm height ``goal`` (m)
+    and hold it there (the simulated hand follows through its servos)."""
+    ph = runner.physics
     ph.set_wrist_velocity(vz=ep.lift_speed)
     runner.run_until(lambda: ph.wrist_target()[2] >= goal, 10.0)
     ph.set_wrist_velocity()
     target = ph.wrist_target()
     target[2] = goal
     ph.set_wrist_target(target)
-    return _settle(runner, ep, ph.time)
 
 
 #: Longest wait for the fingers to open and for released objects to land (s).
@@ -422,13 +428,7 @@ def reopen(runner: Runner, ep: EpisodeSpec) -> None:
     ramp = ph.start_open()
     runner.run_for(ramp)
     ph.stop_actuator()
-    goal = hover_height(runner)
-    ph.set_wrist_velocity(vz=ep.lift_speed)
-    runner.run_until(lambda: ph.wrist_target()[2] >= goal, 10.0)
-    ph.set_wrist_velocity()
-    target = ph.wrist_target()
-    target[2] = goal
-    ph.set_wrist_target(target)
+    _rise_to(runner, ep, hover_height(runner))
     runner.run_until(lambda: not ph.contacts()[0].any(), RELEASE_TIMEOUT)
     runner.run_for(RELEASE_FALL)
     ph.open_fingers_now()
