@@ -35,7 +35,12 @@ from simplehands.localize.capture import CapturePredictor
 from simplehands.sim import BIN_FRICTION, SceneSpec, bin_episode
 from simplehands.sim.session import BinSession
 from simplehands.tasks.binpick_score import wilson_interval
-from simplehands.tasks.binpick_strategy import MAX_REGRASPS, REGRASP_THRESHOLD, heap_spot
+from simplehands.tasks.binpick_strategy import (
+    MAX_REGRASPS,
+    REGRASP_THRESHOLD,
+    heap_spot,
+    regrasp_rule,
+)
 
 #: Seeds of the training bins (the measured bins start at ``--first-seed``, 1000).
 TRAIN_SEED = 5000
@@ -58,18 +63,9 @@ def attempt(
         return -1, 0, []
     lim, hx = session.reach_limit, session.heap_x
     spot = heap_spot(lim, hx, rng)
-
-    def regrasp(enc: Any) -> tuple[float, float] | None:
-        assert predictor is not None
-        return None if predictor.p_one(enc)[0] >= threshold else heap_spot(lim, hx, rng)
-
+    rule = regrasp_rule(predictor, lim, hx, rng, threshold) if predictor is not None else None
     att = session.attempt(
-        spot,
-        shake=True,
-        sweep=True,
-        rng=rng,
-        regrasp=regrasp if predictor is not None else None,
-        max_regrasps=max_regrasps,
+        spot, shake=True, sweep=True, rng=rng, regrasp=rule, max_regrasps=max_regrasps
     )
     if att.status == "diverged":
         return -1, att.closes, []

@@ -10,11 +10,13 @@ from simplehands.tasks.binpick_strategy import (
     HEAP_CANDIDATES,
     MAX_REGRASPS,
     MEMORY,
+    REGRASP_THRESHOLD,
     STRATEGIES,
     Observation,
     parse_compare,
     plan_attempt,
     preparation_name,
+    regrasp_rule,
     table_plan,
 )
 
@@ -125,3 +127,23 @@ def test_preparation_names() -> None:
         "shake",
         "shake+sweep",
     ]
+
+
+def test_the_regrasp_rule_lifts_at_the_threshold_and_else_tries_the_heap() -> None:
+    class Fixed:
+        def __init__(self, p: float) -> None:
+            self.p = p
+
+        def p_one(self, enc: np.ndarray) -> np.ndarray:
+            return np.array([self.p])
+
+    hx = -LIMIT + 0.004
+    enc = np.full(5, 0.5)
+    assert regrasp_rule(Fixed(0.6), LIMIT, hx, np.random.default_rng(0), 0.6)(enc) is None
+    spots = [
+        regrasp_rule(Fixed(0.59), LIMIT, hx, np.random.default_rng(s), 0.6)(enc) for s in range(30)
+    ]
+    assert all(p is not None and p[0] == hx and abs(p[1]) <= LIMIT for p in spots)
+    assert len({p[1] for p in spots if p is not None}) == 30  # blind: random along the heap
+    # The default threshold is the strategy's.
+    assert regrasp_rule(Fixed(REGRASP_THRESHOLD), LIMIT, hx, np.random.default_rng(0))(enc) is None

@@ -30,12 +30,11 @@ from simplehands.errors import ParameterError
 from simplehands.tables.progress import Progress
 from simplehands.tasks.binpick_score import decision_outcome, summarize
 from simplehands.tasks.binpick_strategy import (
-    REGRASP_THRESHOLD,
     TABLE_KINDS,
     Observation,
     check_strategy,
-    heap_spot,
     plan_attempt,
+    regrasp_rule,
 )
 from simplehands.tasks.binpick_tables import ensure_table, fit_localizer, table_spec
 
@@ -301,20 +300,11 @@ def run_bin(
             plan = plan_attempt(
                 spec.strategy, history, session.reach_limit, rng=act_rng, heap_x=session.heap_x
             )
-            regrasp = None
-            if plan.regrasps:
-                capture = _capture(job.table_path)
-                lim, hx = session.reach_limit, session.heap_x
-
-                def regrasp(
-                    enc: Any, capture: Any = capture, lim: float = lim, hx: float = hx
-                ) -> Any:
-                    # Give the grasp up if it will likely not hold one part: try
-                    # another blind spot along the heap.
-                    if capture.p_one(enc)[0] >= REGRASP_THRESHOLD:
-                        return None
-                    return heap_spot(lim, hx, act_rng)
-
+            regrasp = (
+                regrasp_rule(_capture(job.table_path), session.reach_limit, session.heap_x, act_rng)
+                if plan.regrasps
+                else None
+            )
             att = session.attempt(
                 plan.xy,
                 shake=plan.shake,

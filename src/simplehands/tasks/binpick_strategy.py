@@ -42,9 +42,12 @@ is still one withdraw and one decision; its given-up closes are counted (``close
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from simplehands.errors import ParameterError
 
@@ -136,6 +139,36 @@ def heap_spot(limit: float, heap_x: float, rng: np.random.Generator) -> tuple[fl
     # The sweep leaves the hand over the heap at x = heap_x (sim.prep.sweep_bin); the
     # heap runs along the wall, so only y is blind.
     return (heap_x, float(rng.uniform(-limit, limit)))
+
+
+def regrasp_rule(
+    capture: Any,
+    limit: float,
+    heap_x: float,
+    rng: np.random.Generator,
+    threshold: float = REGRASP_THRESHOLD,
+) -> Callable[[NDArray[np.float64]], tuple[float, float] | None]:
+    """``regrasp``'s decision after each close, for ``BinSession.attempt(regrasp=...)``.
+
+    Parameters
+    ----------
+    capture : CapturePredictor
+        Anything with ``p_one(encoders) -> (1,) P(one part held)``.
+    limit, heap_x : float, m
+        Where the hand fits, and the heap's x (:func:`heap_spot`).
+    rng : numpy.random.Generator
+        The next spot is blind.
+    threshold : float
+        Lift (return None) when P(one part held) is at least this; otherwise return
+        another random spot along the heap.
+    """
+
+    def rule(encoders: NDArray[np.float64]) -> tuple[float, float] | None:
+        if capture.p_one(encoders)[0] >= threshold:
+            return None
+        return heap_spot(limit, heap_x, rng)
+
+    return rule
 
 
 def plan_attempt(
