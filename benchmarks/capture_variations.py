@@ -26,6 +26,7 @@ import json
 import math
 import sys
 import time
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
@@ -68,17 +69,48 @@ VARIATIONS: dict[str, dict[str, Any]] = {
 }
 
 
-def grasp(variation: dict[str, Any], seed: int) -> int:
-    """Parts held after one shake+sweep grasp on the bin of ``seed``."""
+def fresh_bin(
+    seed: int, hand: dict[str, Any] | None = None, episode: dict[str, Any] | None = None
+) -> tuple[BinSession, np.random.Generator] | None:
+    """The bin of ``seed`` (6 to 10 cylinders, the count drawn per seed), dropped, and
+    the generator that goes on drawing its blind spots; None if the drop diverged.
+
+    ``hand`` and ``episode`` override fields of ``bin_hand()`` and ``bin_episode()``.
+    """
     rng = np.random.default_rng([seed, 11])
     n_parts = int(rng.integers(6, 11))
     scene = SceneSpec(
         kind="bin", objects=parse_object_counts(f"cylinder:{n_parts}"), friction=BIN_FRICTION
     )
-    ep = bin_episode(**variation.get("episode", {}))
-    session = BinSession(bin_hand(**variation.get("hand", {})), scene, episode=ep)
-    if not session.fill(rng=rng):
+    ep = bin_episode(**(episode or {}))
+    session = BinSession(bin_hand(**(hand or {})), scene, episode=ep)
+    return (session, rng) if session.fill(rng=rng) else None
+
+
+def map_blocks(job: Callable[[Any], list[Any]], jobs: list[Any], workers: int) -> list[Any]:
+    """``job`` over ``jobs`` (in a spawned process pool when ``workers`` > 1), its
+    lists of results concatenated in the order of ``jobs``."""
+    out: list[Any] = []
+    if workers > 1:
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(workers, mp_context=ctx) as pool:
+            for r in pool.map(job, jobs):
+                out.extend(r)
+    else:
+        for j in jobs:
+            out.extend(job(j))
+    return out
+
+
+def grasp(variation: dict[str, Any], seed: int) -> int:
+    """Parts held after one shake+sweep grasp on the bin of ``seed``."""
+    made = fresh_bin(seed, variation.get("hand"), variation.get("episode"))
+    if made is None:
         return -1
+    session, rng = made
+    ep = session.episode
     runner = session.runner
     try:
         shake_bin(runner, **variation.get("shake", {}))
@@ -96,9 +128,9 @@ def grasp(variation: dict[str, Any], seed: int) -> int:
     return int(np.count_nonzero(held_objects(session.physics, z_before, ep)))
 
 
-def _job(args: tuple[str, int, int]) -> tuple[str, list[int]]:
+def _job(args: tuple[str, int, int]) -> list[tuple[str, int]]:
     name, first, n = args
-    return name, [grasp(VARIATIONS[name], s) for s in range(first, first + n)]
+    return [(name, grasp(VARIATIONS[name], s)) for s in range(first, first + n)]
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -120,17 +152,8 @@ def main(argv: list[str] | None = None) -> None:
         for s in range(args.first_seed, args.first_seed + args.seeds, 25)
     ]
     held: dict[str, list[int]] = {n: [] for n in names}
-    if args.workers > 1:
-        import multiprocessing
-
-        ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(args.workers, mp_context=ctx) as pool:
-            for name, h in pool.map(_job, jobs):
-                held[name].extend(h)
-    else:
-        for job in jobs:
-            name, h = _job(job)
-            held[name].extend(h)
+    for name, h in map_blocks(_job, jobs, args.workers):
+        held[name].append(h)
     print(f"{'variation':24s} {'grasps':>6s} {'none':>6s} {'one':>6s} {'95% CI':>15s} {'2+':>6s}")
     for name in names:
         h = np.array(held[name])

@@ -24,16 +24,12 @@ import argparse
 import json
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 import numpy as np
 
-from simplehands.geometry import parse_object_counts
-from simplehands.hands import bin_hand
+from capture_variations import fresh_bin, map_blocks  # this folder: the same bins
 from simplehands.localize.capture import CapturePredictor
-from simplehands.sim import BIN_FRICTION, SceneSpec, bin_episode
-from simplehands.sim.session import BinSession
 from simplehands.tasks.binpick_score import wilson_interval
 from simplehands.tasks.binpick_strategy import (
     MAX_REGRASPS,
@@ -53,14 +49,10 @@ def attempt(
 
     The bin is ``capture_variations.py``'s: 6 to 10 cylinders (drawn per seed).
     """
-    rng = np.random.default_rng([seed, 11])
-    n_parts = int(rng.integers(6, 11))
-    scene = SceneSpec(
-        kind="bin", objects=parse_object_counts(f"cylinder:{n_parts}"), friction=BIN_FRICTION
-    )
-    session = BinSession(bin_hand(), scene, episode=bin_episode())
-    if not session.fill(rng=rng):
+    made = fresh_bin(seed)
+    if made is None:
         return -1, 0, []
+    session, rng = made
     lim, hx = session.reach_limit, session.heap_x
     spot = heap_spot(lim, hx, rng)
     rule = regrasp_rule(predictor, lim, hx, rng, threshold) if predictor is not None else None
@@ -85,18 +77,7 @@ def _run(
         (s, min(25, seeds.stop - s), predictor, threshold, max_regrasps)
         for s in range(seeds.start, seeds.stop, 25)
     ]
-    out: list[tuple[int, int, list[float]]] = []
-    if workers > 1:
-        import multiprocessing
-
-        ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(workers, mp_context=ctx) as pool:
-            for r in pool.map(_job, jobs):
-                out.extend(r)
-    else:
-        for job in jobs:
-            out.extend(_job(job))
-    return out
+    return map_blocks(_job, jobs, workers)
 
 
 def main(argv: list[str] | None = None) -> None:
