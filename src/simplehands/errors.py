@@ -15,6 +15,14 @@ class SimpleHandsError(ValueError):
     """Base class of every error a user of simplehands can cause."""
 
 
+class SimpleHandsWarning(UserWarning):
+    """A result that is valid but weaker than asked for (e.g. a model that never accepts).
+
+    The CLI prints it as one line on stderr; tests that expect it say so with
+    ``pytest.warns``.
+    """
+
+
 class ParameterError(SimpleHandsError):
     """A parameter outside its valid range.
 

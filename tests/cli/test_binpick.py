@@ -10,6 +10,12 @@ from click.testing import CliRunner
 
 from simplehands.cli.main import cli, main
 
+#: A tiny bin table may hold no single-object grasp on some CPU (bins are chaotic): the
+#: localizer then warns and never accepts, which these structural tests allow.
+pytestmark = pytest.mark.filterwarnings(
+    "ignore:the table holds no single-object grasp:simplehands.errors.SimpleHandsWarning"
+)
+
 TINY = ("--objects", "cylinder:3", "--trials", "3", "--attempts", "2", "--table-samples", "10")
 KEYS = {
     "success_per_attempt",

@@ -245,3 +245,28 @@ def test_load_unit_survives_a_round_trip(tmp_path: Path) -> None:
     again = Localizer.load(tmp_path / "m.npz", lambda meta: sym)
     assert again._fitted.load_unit == model._fitted.load_unit
     assert np.array_equal(again.predict(X).count, model.predict(X).count)
+
+
+@pytest.mark.parametrize("use_load", [False, True])
+def test_a_table_with_no_single_grasp_gives_a_model_that_never_accepts(use_load: bool) -> None:
+    """A small bin table can hold no single-object grasp (on another CPU, another
+    trajectory): the fit is still a valid model, with a warning, and accepts nothing."""
+    from simplehands.errors import SimpleHandsWarning
+
+    rng = np.random.default_rng(7)
+    enc, held, final, _ = synthetic_table(120, rng=rng)
+    keep = held != 1
+    enc, held, final = enc[keep], held[keep], final[keep]
+    if use_load:
+        enc = np.column_stack([enc, 0.27 * held])  # N: the weight held
+    model = Localizer(LocalizerSettings(use_actuator=False, use_load=use_load), BOX.symmetry)
+    with pytest.warns(SimpleHandsWarning, match="no single-object grasp"):
+        model.fit(enc, held, final)
+    test_enc, test_held, _, _ = synthetic_table(200, rng=rng)
+    if use_load:
+        test_enc = np.column_stack([test_enc, 0.27 * test_held])
+    pred = model.predict(test_enc)
+    assert not np.any(pred.accept)
+    assert np.all(pred.pose_class == -1)
+    # The count is still learned: empty and two-part grasps are told apart.
+    assert np.mean(pred.count[test_held == 0] == 0) > 0.9

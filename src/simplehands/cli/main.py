@@ -35,10 +35,28 @@ def cli() -> None:
     """simplehands: design, analyse and simulate simple robot hands."""
 
 
+def _warning_line(
+    message: Warning | str,
+    category: type[Warning],
+    filename: str,
+    lineno: int,
+    file: object = None,
+    line: str | None = None,
+) -> None:
+    """Print a warning as one line on stderr (no source line, no path)."""
+    from simplehands.errors import SimpleHandsWarning
+
+    kind = "" if issubclass(category, SimpleHandsWarning) else f"{category.__name__}: "
+    click.echo(f"simplehands: warning: {kind}{message}", err=True)
+
+
 def main(argv: list[str] | None = None) -> None:
     """Run the CLI; user errors print one line and exit with code 2."""
+    import warnings
+
     from simplehands.errors import SimpleHandsError
 
+    warnings.showwarning = _warning_line
     try:
         rv = cli.main(args=argv, prog_name="simplehands", standalone_mode=False)
     except click.exceptions.Exit as exc:

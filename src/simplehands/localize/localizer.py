@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -33,7 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from simplehands._atomic import atomic_path
-from simplehands.errors import ParameterError, SimpleHandsError
+from simplehands.errors import ParameterError, SimpleHandsError, SimpleHandsWarning
 from simplehands.localize.calibration import ConfidenceMap
 from simplehands.localize.classes import find_pose_classes
 from simplehands.localize.knn import KDTreeClassifier
@@ -230,6 +231,15 @@ class Localizer:
             raise SimpleHandsError("features, n_held and final_poses must have equal lengths")
         s = self.settings
         single = np.nonzero(counts == 1)[0]
+        if single.size == 0:
+            # A small bin table can hold no single-object grasp (chaotic trajectories
+            # differ across CPUs): still a valid model, one that never accepts.
+            warnings.warn(
+                "the table holds no single-object grasp: the localizer has no pose "
+                "class and will never accept a grasp (build a larger table)",
+                SimpleHandsWarning,
+                stacklevel=2,
+            )
         found = find_pose_classes(
             poses[single],
             self.symmetry,
@@ -537,13 +547,23 @@ class Localizer:
 def _scale_load(
     X: NDArray[np.float64], counts: NDArray[np.int64]
 ) -> tuple[NDArray[np.float64], float]:
-    """Divide the last (load, N) column by the median load of the single-object rows."""
+    """Divide the last (load, N) column by the median load of the single-object rows.
+
+    A table with no single-object grasp, or whose single-object grasps weigh nothing,
+    has no unit: the column is left as it is (unit 1 N).
+    """
     loads = X[counts == 1, -1]
-    unit = float(np.median(loads)) if loads.size else 0.0
+    if loads.size == 0:
+        return X, 1.0  # ``fit`` warns: no single-object grasp, nothing to accept
+    unit = float(np.median(loads))
     if not unit > 0.0:
-        raise SimpleHandsError(
-            "use_load needs single-object grasps with a positive wrist load in the table"
+        warnings.warn(
+            f"use_load: the median wrist load of the table's single-object grasps is "
+            f"{unit!r} N, not positive; the load is left in N",
+            SimpleHandsWarning,
+            stacklevel=3,
         )
+        return X, 1.0
     X = X.copy()
     X[:, -1] /= unit
     return X, unit
