@@ -16,6 +16,14 @@ from simplehands.errors import SimpleHandsError
 def _hand_options(f: Callable[..., Any]) -> Callable[..., Any]:
     options = [
         click.option(
+            "--hand",
+            "hand_model",
+            type=click.Choice(["simple", "barrett"]),
+            default="simple",
+            show_default=True,
+            help="simple: the paper's simple hand; barrett: the BH8-280 of Sec. 3 (table scene).",
+        ),
+        click.option(
             "--coupling",
             type=click.Choice(["four-spring", "stall", "three-spring"]),
             default=None,
@@ -92,6 +100,9 @@ def _media_options(f: Callable[..., Any]) -> Callable[..., Any]:
 def _hand(kw: dict[str, Any]) -> Any:
     from simplehands.hands import SimpleHandSpec
 
+    if kw.get("hand_model") == "barrett":
+        raise SimpleHandsError("--hand barrett runs only 'sim grasp' and 'sim export'")
+
     base = (
         SimpleHandSpec() if kw["hand_file"] is None else SimpleHandSpec.from_toml(kw["hand_file"])
     )
@@ -137,6 +148,10 @@ def _prepare_gl() -> None:
 
 def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool) -> None:
     _prepare_gl()
+    if kw.get("hand_model") == "barrett":
+        from simplehands.cli.sim_barrett import grasp_barrett
+
+        return grasp_barrett(kw, kind, as_json)
     import numpy as np
 
     from simplehands.sim import EpisodeSpec, run_grasp
@@ -265,6 +280,10 @@ def export(scene_kind: str, out: Path, as_json: bool, **kw: Any) -> None:
     from simplehands.sim.physics import compile_model
     from simplehands.sim.scene import scene_mjcf
 
+    if kw.get("hand_model") == "barrett":
+        from simplehands.cli.sim_barrett import export_barrett
+
+        return export_barrett(kw, scene_kind, out, as_json)
     hand, scene = _export_scene(kw, scene_kind)
     xml = scene_mjcf(hand, scene).xml
     model = compile_model(xml)  # never write a model that does not compile

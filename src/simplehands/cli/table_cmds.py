@@ -36,6 +36,13 @@ from simplehands.cli.output import emit, json_option
 @click.option("--friction", type=float, default=None, help="Friction coefficient.")
 @click.option("--radius", type=float, default=None, help="Object radius override, m.")
 @click.option("--design", default=None, help="Hand design: default (Sec. 2) or bin (clutter).")
+@click.option(
+    "--hand",
+    "hand_model",
+    type=click.Choice(["simple", "barrett"]),
+    default=None,
+    help="barrett: the BH8-280 of Sec. 3 on the table scene (generator barrett-GENERATOR).",
+)
 @click.option("--shake", is_flag=True, help="Shake the bin before each grasp (bin scene).")
 @click.option("--sweep", is_flag=True, help="Sweep the bin before each grasp (bin scene).")
 @click.option("--quiet", is_flag=True, help="No progress output.")
@@ -56,6 +63,7 @@ def build(
     friction: float | None,
     radius: float | None,
     design: str | None,
+    hand_model: str | None,
     shake: bool,
     sweep: bool,
     quiet: bool,
@@ -80,6 +88,16 @@ def build(
         episode = design_episode | episode
         if friction is None:
             friction = design_friction
+    if hand_model == "barrett":
+        from simplehands.hands.barrett import BarrettHandSpec
+
+        if design is not None:
+            raise ParameterError("--design", design, "unset with --hand barrett")
+        hand = BarrettHandSpec().to_dict()
+        generator = "barrett-" + (generator or "dynamic")
+        scene = scene or "table"
+        if friction is None:
+            friction = BarrettHandSpec().friction
     if shake:
         episode["shake"] = True
     if sweep:

@@ -2,7 +2,7 @@
 
 Names (:func:`make_object`)::
 
-    sphere | cylinder | box | capsule | prism345
+    sphere | cylinder | box | capsule | prism345 | mug
     prism:X1,Y1;X2,Y2;X3,Y3[;...]   any convex polygon, vertices in metres
     mesh:PATH                       an STL/OBJ/PLY file read with trimesh
 
@@ -79,7 +79,15 @@ def _prism345(**kw: Any) -> ObjectSpec:
     return Prism(poly, **{"height": scale, **kw})
 
 
+def _mug(**kw: Any) -> ObjectSpec:
+    # The mug of Sec. 3 (Fig. 10), in its own module: a tapered cup and a handle.
+    from simplehands.geometry.mug import Mug
+
+    return Mug(**kw)
+
+
 _FACTORIES: dict[str, Callable[..., ObjectSpec]] = {
+    "mug": _mug,
     "sphere": _sphere,
     "cylinder": _cylinder,
     "box": _box,
@@ -96,9 +104,10 @@ OVERRIDES: dict[str, tuple[str, ...]] = {
     "prism345": ("height", "density", "scale"),
     "prism": ("height", "density"),
     "mesh": ("scale", "density"),
+    "mug": ("top_radius", "bottom_radius", "height", "wall", "handle_radius", "density"),
 }
 
-VALID_NAMES = "sphere, cylinder, box, capsule, prism345, 'prism:X1,Y1;X2,Y2;...', 'mesh:PATH'"
+VALID_NAMES = "sphere, cylinder, box, capsule, prism345, mug, 'prism:X1,Y1;X2,Y2;...', 'mesh:PATH'"
 
 
 def parse_polygon(text: str) -> ConvexPolygon:

@@ -394,7 +394,7 @@ def polygon_second_moments(vertices: FloatArray) -> tuple[float, float, float]:
     return jxx, jyy, jxy
 
 
-_KINDS = ("sphere", "cylinder", "box", "capsule", "prism", "mesh")
+_KINDS = ("sphere", "cylinder", "box", "capsule", "prism", "mesh", "mug")
 
 
 def object_from_dict(d: dict[str, Any]) -> ObjectSpec:
@@ -416,6 +416,10 @@ def object_from_dict(d: dict[str, Any]) -> ObjectSpec:
         if kind == "prism":
             poly = ConvexPolygon(np.asarray(args.pop("vertices"), dtype=np.float64))
             return Prism(poly, **args)
+        if kind == "mug":
+            from simplehands.geometry.mug import Mug
+
+            return Mug(**args)
     except TypeError as exc:  # unknown or missing keys
         raise ParameterError("object", d, f"the fields of a {kind} ({exc})") from None
     from simplehands.geometry.mesh import MeshObject  # trimesh only when needed

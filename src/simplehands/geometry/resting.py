@@ -220,6 +220,9 @@ def resting_poses(obj: ObjectSpec) -> tuple[RestingPose, ...]:
         return _box_poses(obj)
     if isinstance(obj, Prism):
         return _prism_poses(obj)
+    own = getattr(obj, "resting_poses", None)  # objects that know their rests (the mug)
+    if callable(own):
+        return tuple(own())
     return _mesh_poses(obj)
 
 

@@ -26,6 +26,7 @@ GENERATOR_FUNCTIONS: dict[str, str] = {
     "dynamic": "simplehands.tables.generators.dynamic:sample",
     "kinematic": "simplehands.tables.generators.kinematic:sample",
     "refine": "simplehands.tables.generators.refine:sample",
+    "barrett-dynamic": "simplehands.tables.generators.barrett_dynamic:sample",
 }
 
 SampleFunction = Callable[..., dict[str, Any]]

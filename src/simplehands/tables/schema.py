@@ -66,6 +66,13 @@ COLUMNS: tuple[tuple[str, pa.DataType, str, str], ...] = (
     ("steps", pa.int64(), "1", "simulation steps (0 for kinematic samples)"),
     ("sim_time", pa.float64(), "s", "simulated time"),
     ("wall_time", pa.float64(), "s", "wall-clock time of the sample (not reproducible)"),
+    (
+        "record",
+        pa.string(),
+        "1",
+        "JSON of generator-specific facts from the simulator (Barrett: resting pose, links "
+        "and object parts touched, TorqueSwitch trips); null for the simple hand",
+    ),
 )
 
 #: Columns whose values depend on the machine, not the spec.

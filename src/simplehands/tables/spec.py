@@ -19,7 +19,7 @@ from typing import Any
 
 from simplehands.errors import ParameterError, SimpleHandsError
 
-GENERATORS = ("dynamic", "kinematic", "refine")
+GENERATORS = ("dynamic", "kinematic", "refine", "barrett-dynamic")
 SCENES = ("table", "palm", "bin")
 SAMPLERS = ("resting", "uniform", "disk")
 
@@ -115,6 +115,8 @@ class TableSpec:
             raise ParameterError("friction", self.friction, "a number in [0, 10)")
         if not isinstance(self.objects, str) or not self.objects:
             raise ParameterError("objects", self.objects, "object counts like 'cylinder:10'")
+        if self.generator.startswith("barrett-") and self.scene != "table":
+            raise ParameterError("scene", self.scene, "table for the Barrett hand (Sec. 3.2)")
         if self.generator in ("kinematic", "refine") and self.scene == "bin":
             raise ParameterError(
                 "generator", self.generator, "'dynamic' for bin scenes (clutter needs dynamics)"

@@ -1,0 +1,122 @@
+"""The Barrett ``dynamic`` generator (Sec. 3.2, Fig. 10): a MuJoCo grasp per sample.
+
+"The initial mug position was fixed, while several stable orientations were sampled":
+each sample draws one of the object's resting poses (by its quasi-static probability)
+and a uniform yaw about the vertical, rests the object so under the palm axis, and runs
+:func:`simplehands.sim.barrett_episode.run_barrett_grasp`. The table's ``hand`` is a
+:class:`~simplehands.hands.barrett.BarrettHandSpec` dict; its ``friction`` is the
+object's and the table's.
+
+Besides the schema's columns a row carries ``record``: a JSON object of what the
+simulator saw (the resting pose's label, the links on the object, which object parts
+they touch and what those parts are, the TorqueSwitch trips, whether the lift raised
+the object), from which ``localize clusters`` explains its outliers.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+from typing import Any
+
+import numpy as np
+
+from simplehands.geometry.resting import RestingPose, resting_poses, sample_resting_poses
+from simplehands.hands.barrett import BarrettHandSpec
+from simplehands.sim.barrett_episode import BarrettOutcome, BarrettPhysics, run_barrett_grasp
+from simplehands.sim.barrett_scene import BarrettScene, object_start_pose
+from simplehands.tables.generators.common import objects_of
+from simplehands.tables.spec import TableSpec
+
+
+@functools.lru_cache(maxsize=8)
+def _hand(hand_json: str) -> BarrettHandSpec:
+    return BarrettHandSpec.from_dict(json.loads(hand_json))
+
+
+def barrett_of(spec: TableSpec) -> BarrettHandSpec:
+    """The table's Barrett hand."""
+    return _hand(json.dumps(spec.hand, sort_keys=True))
+
+
+def barrett_digest(hand: BarrettHandSpec) -> str:
+    text = json.dumps(hand.to_dict(), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+@functools.lru_cache(maxsize=8)
+def _rests(obj: Any) -> tuple[RestingPose, ...]:
+    return resting_poses(obj)
+
+
+@functools.lru_cache(maxsize=4)
+def _physics(hand: BarrettHandSpec, obj: Any, friction: float) -> BarrettPhysics:
+    return BarrettPhysics(hand, BarrettScene(obj, friction=friction))
+
+
+def object_of(spec: TableSpec) -> Any:
+    objs = objects_of(spec)
+    return objs[0][0]
+
+
+def part_kind(obj: Any, index: int) -> str:
+    """What part ``index`` of the object is (``handle``, ``wall``...; ``part`` if unknown)."""
+    kind = getattr(obj, "part_kind", None)
+    return str(kind(index)) if callable(kind) else "part"
+
+
+def draw_start(spec: TableSpec, *, rng: np.random.Generator) -> tuple[np.ndarray, str]:
+    """The sample's resting orientation (wxyz, world) and the rest's label."""
+    obj = object_of(spec)
+    rests = _rests(obj)
+    poses, face = sample_resting_poses(obj, 1, rng=rng, poses=rests)
+    return poses[0, 3:], rests[int(face[0])].label
+
+
+def outcome_row(
+    spec: TableSpec, hand: BarrettHandSpec, quat: Any, label: str, out: BarrettOutcome
+) -> dict[str, Any]:
+    """A grasp-table row from a Barrett outcome."""
+    obj = object_of(spec)
+    record = {
+        "hand": "barrett",
+        "resting_pose": label,
+        "links_on_object": list(out.links_on_object),
+        "parts_touched": [part_kind(obj, i) for i in out.touched_parts],
+        "broke_away": [bool(b) for b in out.broke_away],
+        "lifted": bool(out.lifted),
+    }
+    return {
+        "hand_digest": barrett_digest(hand),
+        "object": spec.objects,
+        "friction": float(spec.friction),
+        "object_count": 1,
+        "bin_seed": None,
+        "init_pose": [float(v) for v in object_start_pose(obj, quat)],
+        "grasp_xy_yaw": [0.0, 0.0, 0.0],
+        "encoders": [float(v) for v in out.encoders],
+        "actuator": None,
+        "wrist_load": None,
+        "final_poses": [[float(v) for v in out.final_pose]],
+        "held": [bool(out.captured)],
+        "n_held": int(out.captured),
+        "final_pose": [float(v) for v in out.final_pose] if out.captured else None,
+        "contacts": [],
+        "success": bool(out.captured),
+        "energy": None,
+        "status": out.status,
+        "steps": int(out.steps),
+        "sim_time": float(out.sim_time),
+        "record": json.dumps(record, sort_keys=True),
+    }
+
+
+def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
+    """One dynamic Barrett grasp-table row."""
+    hand = barrett_of(spec)
+    obj = object_of(spec)
+    quat, label = draw_start(spec, rng=rng)
+    ph = _physics(hand, obj, float(spec.friction))
+    out = run_barrett_grasp(hand, ph.scene, quat, physics=ph)
+    return outcome_row(spec, hand, quat, label, out)

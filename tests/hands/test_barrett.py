@@ -1,0 +1,112 @@
+"""The Barrett BH8-280: its spec, its exported model, and its TorqueSwitch."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from simplehands.cli.main import cli
+from simplehands.errors import ParameterError
+from simplehands.geometry import Shape, make_object
+from simplehands.hands.barrett import BarrettHandSpec
+from simplehands.sim.barrett_episode import run_barrett_grasp
+from simplehands.sim.barrett_scene import BarrettScene, barrett_scene_mjcf
+
+#: The TorqueSwitch coupling holds the distal angle to ratio * proximal within this
+#: (rad) while engaged: the equality is soft (solref), a contact load bends it a little.
+COUPLING_TOL = 0.02
+
+
+@dataclass(frozen=True)
+class _Stand:
+    """A 6 cm plate 8-10 cm up on a 1 cm pillar, 20 kg: a fixed obstacle."""
+
+    name: str = "stand"
+    mass: float = 20.0
+
+    def shapes(self) -> tuple[Shape, ...]:
+        return (
+            Shape("box", (0.005, 0.005, 0.04), pos=(0.0, 0.0, 0.04)),
+            Shape("box", (0.03, 0.03, 0.01), pos=(0.0, 0.0, 0.09)),
+        )
+
+    @property
+    def com(self) -> np.ndarray:
+        return np.array([0.0, 0.0, 0.02])
+
+    @property
+    def inertia(self) -> np.ndarray:
+        return np.eye(3) * 0.1
+
+
+def test_spec_round_trips_and_validates() -> None:
+    spec = BarrettHandSpec(friction=0.3)
+    assert BarrettHandSpec.from_dict(spec.to_dict()) == spec
+    assert spec.to_dict()["model"] == "barrett"
+    with pytest.raises(ParameterError, match="spread"):
+        BarrettHandSpec(spread=4.0)
+    with pytest.raises(ParameterError, match="breakaway_torque"):
+        BarrettHandSpec(breakaway_torque=2.0, motor_torque=1.0)
+    with pytest.raises(ParameterError, match="hand"):
+        BarrettHandSpec.from_dict({"fingers": 3})
+
+
+def test_export_writes_8_hinges_4_actuators_and_steps_1s_without_warnings(
+    tmp_path: Path,
+) -> None:
+    out = tmp_path / "bh.xml"
+    result = CliRunner().invoke(
+        cli, ["sim", "export", "--hand", "barrett", "--object", "mug", "--out", str(out), "--json"]
+    )
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.output)["nu"] == 4
+    m = mujoco.MjModel.from_xml_path(str(out))
+    hinges = [
+        m.joint(j).name for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE
+    ]
+    assert len(hinges) == 8
+    assert m.nu == 4 and m.nsensor == 7
+    # 8 hinges, one spread equality: 7 DOF of the hand (plus the mug's free joint).
+    assert m.nv - 6 == 8
+    d = mujoco.MjData(m)
+    d.ctrl[m.actuator("spread").id] = 1.0
+    for k in (1, 2, 3):
+        d.ctrl[m.actuator(f"finger_{k}").id] = 2.0
+    mujoco.mj_step(m, d, nstep=round(1.0 / m.opt.timestep))
+    assert all(int(w.number) == 0 for w in d.warning), [int(w.number) for w in d.warning]
+    # The spread equality keeps fingers 1 and 2 together.
+    q = lambda n: float(d.qpos[m.jnt_qposadr[m.joint(n).id]])  # noqa: E731
+    assert abs(q("spread_1") - q("spread_2")) < 1e-3
+
+
+def test_free_fingers_keep_the_coupling_and_blocked_ones_break_away() -> None:
+    hand = BarrettHandSpec()
+    # A heavy table-like stand between the fingers (too heavy for them to push): a plate
+    # at the height of the proximal links on a thin pillar. The proximal links hit the
+    # plate, every clutch trips and the distal links close on under it, past the
+    # coupled angle.
+    out = run_barrett_grasp(hand, BarrettScene(_Stand()), (1.0, 0.0, 0.0, 0.0))
+    assert out.status == "ok"
+    enc = out.encoders
+    prox, dist = enc[1::2], enc[2::2]
+    assert out.broke_away.all(), out.broke_away
+    assert np.all(dist > hand.coupling_ratio * prox + 0.1)
+    assert {"prox_1", "prox_2", "prox_3"} <= set(out.links_on_object)
+    # Without an object the clutches never trip and the coupling holds.
+    far = BarrettScene(make_object("sphere", radius=0.01))
+    sc = barrett_scene_mjcf(hand, far)
+    assert "couple_1" in sc
+    free = run_barrett_grasp(hand, far, (1.0, 0.0, 0.0, 0.0))
+    if not free.links_on_object:  # the small sphere may be touched by a fingertip
+        assert not free.broke_away.any()
+        np.testing.assert_allclose(
+            free.encoders[2::2], hand.coupling_ratio * free.encoders[1::2], atol=COUPLING_TOL
+        )
+    assert math.isclose(free.encoders[0], hand.spread, abs_tol=0.02)
