@@ -73,8 +73,9 @@ def test_export_writes_8_hinges_4_actuators_and_steps_1s_without_warnings(
     ]
     assert len(hinges) == 8
     assert m.nu == 4 and m.nsensor == 7
-    # 8 hinges, one spread equality: 7 DOF of the hand (plus the mug's free joint).
-    assert m.nv - 6 == 8
+    # 8 hinges, one spread equality: 7 DOF of the hand (plus the palm's and the mug's
+    # free joints).
+    assert m.nv - 12 == 8
     d = mujoco.MjData(m)
     d.ctrl[m.actuator("spread").id] = 1.0
     for k in (1, 2, 3):

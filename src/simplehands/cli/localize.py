@@ -10,6 +10,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "fit": ("simplehands.cli.localize_cmds:fit", "Fit a localizer on a grasp table."),
     "predict": ("simplehands.cli.localize_cmds:predict", "Localize one grasp's encoders."),
     "eval": ("simplehands.cli.localize_cmds:eval_", "Score a localizer on a held-out table."),
+    "clusters": (
+        "simplehands.cli.localize_clusters:clusters",
+        "Unsupervised clusters in sensor space and their outliers (Fig. 10).",
+    ),
     "ambiguity": (
         "simplehands.cli.localize_cmds:ambiguity",
         "Pose classes that overlap in encoder space (Fig. 12).",

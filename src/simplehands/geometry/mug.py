@@ -105,8 +105,8 @@ class Mug:
     density : float, kg/m^3
     """
 
-    top_radius: float = 0.030
-    bottom_radius: float = 0.027
+    top_radius: float = 0.032
+    bottom_radius: float = 0.025
     height: float = 0.08
     wall: float = 0.0035
     handle_radius: float = 0.020

@@ -9,14 +9,21 @@ finger's proximal hinge is A1 from its spread axis; theta = 0 points along z (op
 theta grows as the finger closes toward the palm axis.
 
 Drive (the TorqueSwitch, module docstring of :mod:`simplehands.hands.barrett`): finger
-k's motor is an integrated-velocity position servo on the fixed tendon
-``drive_k = prox_k + dist_k``; the equality ``couple_k`` (dist = ratio * prox) is the
-engaged clutch, so the motor moves both links together. The episode switches the
-equality off when the proximal link is stopped by contact and the clutch torque passes
-``breakaway_torque`` (:mod:`simplehands.sim.barrett_episode`); from then on the motor's
-effort goes to the distal link, which keeps closing. The palm is a mocap body: the
-arm holding it is stiff (the hand has no wrist joints, so the model's joints are the
-hand's 8 hinges).
+k's motor is a stiff position servo on the fixed tendon ``drive_k = prox_k + dist_k``;
+the equality ``couple_k`` (dist = ratio * prox) is the engaged clutch, so the motor
+moves both links together. The episode (:mod:`simplehands.sim.barrett_episode`) ramps
+each motor's command but never lets it lead the tendon by more than
+``motor_torque / motor_kp``: the motor pushes with at most ``motor_torque`` and stalls
+there, while a load that tries to open the finger meets the servo's full stiffness (up
+to ``HOLD_TORQUE``), as a worm drive cannot be back-driven. When the proximal link is
+stopped by contact and the clutch carries more than ``breakaway_torque`` the episode
+switches ``couple_k`` off and ``hold_k`` on (the worm holds the proximal link where it
+stopped); from then on the motor closes the distal link alone.
+
+The palm hangs from the arm: a free joint welded to the mocap body ``bh_mount``, so the
+arm is stiff but moving it gives the hand real velocities (a mocap body moved directly
+would teleport the fingers, and contacts would not carry friction through the lift).
+The model's joints are the hand's 8 hinges, the palm's and the object's free joints.
 """
 
 from __future__ import annotations
@@ -35,6 +42,11 @@ FINGERS = (1, 2, 3)
 BH_SOLREF = "0.004 1"
 BH_SOLIMP = "0.99 0.999 0.001"
 LIMIT_SOLREF = "0.005 1"
+#: The most a finger servo resists being opened (N m): the worm drive's holding
+#: torque, many times the motor's driving torque. (tuned)
+HOLD_TORQUE = 20.0
+#: Body the arm moves (a mocap body) and the palm's free joint welded to it.
+BARRETT_MOUNT = "bh_mount"
 
 
 @dataclass(frozen=True, slots=True)
@@ -146,8 +158,10 @@ def barrett_mjcf(
         <body name="finger_3" pos="{_vec(0.0, s.knuckle_length, z0)}" quat="0 0 0 1">{_finger(s, 3)}
         </body>""")
     body = f"""
-    <body name="{BARRETT_PALM}" mocap="true" pos="{_vec(*mount)}" quat="{_vec(*palm_quat)}"
-          childclass="barrett">
+    <body name="{BARRETT_MOUNT}" mocap="true" pos="{_vec(*mount)}" quat="{_vec(*palm_quat)}"/>
+    <body name="{BARRETT_PALM}" pos="{_vec(*mount)}" quat="{_vec(*palm_quat)}"
+          childclass="barrett" gravcomp="1">
+      <freejoint name="bh_base"/>
       <site name="hand_frame" pos="0 0 0" size="0.002" group="4"/>
       <geom name="bh_palm" class="bh_collision" type="cylinder"
             size="{_vec(s.palm_radius, 0.5 * s.palm_thickness)}"
@@ -161,29 +175,32 @@ def barrett_mjcf(
     </fixed>"""
         for k in FINGERS
     )
-    equalities = """
+    equalities = f"""
+    <!-- the arm: the palm welded to the mount; a 10 ms time constant (tuned: stiff, and
+         stable with the 0.9 kg hand at the 1 ms step) -->
+    <weld name="arm" body1="{BARRETT_MOUNT}" body2="{BARRETT_PALM}" solref="0.01 1"/>
     <!-- fingers 1 and 2 spread synchronously and symmetrically: one DOF -->
     <joint name="spread_sync" joint1="spread_2" joint2="spread_1" polycoef="0 1 0 0 0"/>"""
     equalities += "".join(
         f"""
     <!-- the engaged TorqueSwitch: dist = coupling_ratio * prox (48/140 of the ranges) -->
     <joint name="couple_{k}" joint1="dist_{k}" joint2="prox_{k}"
-           polycoef="0 {_f(s.coupling_ratio)} 0 0 0"/>"""
+           polycoef="0 {_f(s.coupling_ratio)} 0 0 0"/>
+    <!-- the worm holding the proximal link after a breakaway (its angle set then) -->
+    <joint name="hold_{k}" joint1="prox_{k}" polycoef="0 0 0 0 0" active="false"/>"""
         for k in FINGERS
     )
-    speed = s.motor_max / s.close_time
     actuators = f"""
     <!-- spread: a stiff position servo (tuned: 10 N m/rad), torque-limited (real) -->
     <position name="spread" joint="spread_1" kp="10" kv="0.5" ctrlrange="0 {_f(s.spread_max)}"
               forcerange="-2 2"/>"""
     actuators += "".join(
         f"""
-    <!-- finger motor {k}: integrated-velocity servo on the drive tendon, stiff
-         (motor_kp), its torque limited to motor_torque; closing speed {_f(speed)} rad/s
-         brings the command from 0 to motor_max in close_time. -->
-    <intvelocity name="finger_{k}" tendon="drive_{k}" kp="{_f(s.motor_kp)}" kv="0.3"
-                 actrange="0 {_f(s.motor_max)}"
-                 forcerange="{_vec(-s.motor_torque, s.motor_torque)}"/>"""
+    <!-- finger motor {k}: a stiff position servo on the drive tendon (motor_kp); the
+         episode keeps its command within motor_torque / motor_kp of the tendon, and the
+         force range is the worm's holding torque. -->
+    <position name="finger_{k}" tendon="drive_{k}" kp="{_f(s.motor_kp)}" kv="0.3"
+              ctrlrange="0 {_f(s.motor_max)}" forcerange="{_vec(-HOLD_TORQUE, HOLD_TORQUE)}"/>"""
         for k in FINGERS
     )
     sensors = """

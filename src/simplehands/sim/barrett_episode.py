@@ -7,14 +7,10 @@ steps the TorqueSwitch of each finger is checked: when its proximal link touches
 object and the clutch (the coupling equality) carries more than ``breakaway_torque``,
 the clutch disengages (the equality is switched off in ``MjData``, the shared model is
 untouched) and the motor closes the distal link alone. After the ramp the hand settles
-(joint speeds below ``SETTLE_SPEED`` or ``SETTLE_TIME``); the encoders are read. The
-grasp counts as a capture when finger 3 and at least one of fingers 1 and 2 touch the
-object after the settle (it is held between opposed fingers, the table below it, as in
-the paper's experiment, where the table stands in for the palm). The arm then lifts the
-hand ``LIFT_HEIGHT`` and ``lifted`` says whether the object came up with it.
-**Known limitation:** in this model the fingers slide up the mug on the lift in every
-grasp tried so far (``lifted`` false), although the contact forces and the friction
-should hold it; the cause is not found, so capture is judged on the closed grasp.
+(joint speeds below ``SETTLE_SPEED`` or ``SETTLE_TIME``) and the encoders are read;
+then the arm lifts the hand ``LIFT_HEIGHT`` and the grasp counts as a capture if the
+object came up with it (the paper's point B1, "where capture failed", is one that did
+not).
 
 ``MjData`` stays inside :class:`BarrettPhysics`; callers get a frozen
 :class:`BarrettOutcome`.
@@ -26,13 +22,15 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+import copy
+
 import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
 from simplehands.geometry.rotations import quat_multiply
 from simplehands.hands.barrett import BarrettHandSpec
-from simplehands.hands.barrett_mjcf import BARRETT_PALM, FINGERS
+from simplehands.hands.barrett_mjcf import BARRETT_MOUNT, BARRETT_PALM, FINGERS
 from simplehands.sim.barrett_scene import BarrettScene, barrett_scene_mjcf, object_start_pose
 from simplehands.sim.physics import compile_model
 
@@ -46,7 +44,7 @@ SETTLE_TIME = 1.0
 #: Lift of the capture test (m) and its duration (s).
 LIFT_HEIGHT = 0.05
 LIFT_TIME = 0.5
-#: The object counts as lifted if it rose at least this share of the lift.
+#: The object counts as captured if it rose at least this share of the lift.
 CAPTURE_SHARE = 0.5
 
 _BAD = (
@@ -73,8 +71,6 @@ class BarrettOutcome:
     final_pose_world : (7,) float
         The object in the world after the settle.
     captured : bool
-        Finger 3 and finger 1 or 2 touch the object after the settle.
-    lifted : bool
         The object came up with the lift.
     links_on_object : tuple of str
         Hand links touching the object after the settle (``prox_1``, ``dist_3``, ...).
@@ -92,7 +88,6 @@ class BarrettOutcome:
     final_pose: NDArray[np.float64]
     final_pose_world: NDArray[np.float64]
     captured: bool
-    lifted: bool
     links_on_object: tuple[str, ...]
     touched_parts: tuple[int, ...]
     status: str
@@ -106,16 +101,22 @@ class BarrettPhysics:
     def __init__(self, hand: BarrettHandSpec, scene: BarrettScene) -> None:
         self.hand, self.scene = hand, scene
         self.xml = barrett_scene_mjcf(hand, scene)
-        self._m = compile_model(self.xml)
+        # A private copy of the cached model: a breakaway writes the angle the worm holds
+        # into this model's equality data.
+        self._m = copy.copy(compile_model(self.xml))
         self._d = mujoco.MjData(self._m)
         m = self._m
         self._palm = m.body(BARRETT_PALM).id
-        self._mocap = int(m.body_mocapid[self._palm])
+        self._mocap = int(m.body_mocapid[m.body(BARRETT_MOUNT).id])
         self._obj = m.body("obj_0").id
         self._obj_q = int(m.jnt_qposadr[m.joint("obj_0").id])
         self._finger_act = np.array([m.actuator(f"finger_{k}").id for k in FINGERS])
         self._spread_act = m.actuator("spread").id
         self._couple = np.array([m.equality(f"couple_{k}").id for k in FINGERS])
+        self._hold = np.array([m.equality(f"hold_{k}").id for k in FINGERS])
+        self._tendon = np.array([m.tendon(f"drive_{k}").id for k in FINGERS])
+        self._prox_q = np.array([m.jnt_qposadr[m.joint(f"prox_{k}").id] for k in FINGERS])
+        self._speed = 0.0
         self._enc = np.array(
             [m.sensor_adr[m.sensor("enc_spread").id]]
             + [m.sensor_adr[m.sensor(f"enc_{p}_{k}").id] for k in FINGERS for p in ("prox", "dist")]
@@ -152,20 +153,27 @@ class BarrettPhysics:
             d.qpos[m.jnt_qposadr[m.joint(n).id]] = self.hand.spread
         d.ctrl[self._spread_act] = self.hand.spread
         d.eq_active[self._couple] = 1
+        d.eq_active[self._hold] = 0
+        self._speed = 0.0
         mujoco.mj_forward(m, d)
 
     def step(self, n: int) -> None:
-        mujoco.mj_step(self._m, self._d, nstep=n)
+        """``n`` steps; first the finger motors' commands advance by their ramp, but
+        never more than ``motor_torque / motor_kp`` ahead of their tendons (the stall)."""
+        d, h = self._d, self.hand
+        if self._speed:
+            lead = d.ten_length[self._tendon] + h.motor_torque / h.motor_kp
+            ramp = d.ctrl[self._finger_act] + self._speed * n * self._m.opt.timestep
+            d.ctrl[self._finger_act] = np.minimum(np.minimum(ramp, lead), h.motor_max)
+        mujoco.mj_step(self._m, d, nstep=n)
 
     def diverged(self) -> bool:
         w = self._d.warning
         return any(int(w[int(k)].number) > 0 for k in _BAD) or not np.all(np.isfinite(self._d.qpos))
 
     def set_close_speed(self, speed: float) -> None:
-        self._d.ctrl[self._finger_act] = speed
-
-    def close_done(self) -> bool:
-        return bool(np.all(self._d.act[self._finger_act] >= self.hand.motor_max - 1e-9))
+        """Ramp the finger motors' commands at ``speed`` (rad/s of tendon)."""
+        self._speed = float(speed)
 
     def clutch_torque(self) -> NDArray[np.float64]:
         """(3,) |force| carried by each finger's engaged coupling equality (N m)."""
@@ -188,8 +196,12 @@ class BarrettPhysics:
         return out
 
     def break_away(self, finger: int) -> None:
-        """Disengage finger ``finger``'s (0-based) TorqueSwitch for the rest of the episode."""
-        self._d.eq_active[self._couple[finger]] = 0
+        """Disengage finger ``finger``'s (0-based) TorqueSwitch for the rest of the
+        episode; the worm holds the proximal link at its present angle."""
+        m, d = self._m, self._d
+        d.eq_active[self._couple[finger]] = 0
+        m.eq_data[self._hold[finger], 0] = d.qpos[self._prox_q[finger]]
+        d.eq_active[self._hold[finger]] = 1
 
     def engaged(self) -> NDArray[np.bool_]:
         return np.array(self._d.eq_active[self._couple], dtype=bool)
@@ -286,9 +298,7 @@ def run_barrett_grasp(
     pose_h, pose_w = ph.object_pose_hand(), ph.object_pose_world()
     links, parts = ph.contacts_on_object()
     broke = ~ph.engaged()
-    lifted = False
-    fingers = {name[-1] for name in links}
-    captured = ok and "3" in fingers and bool(fingers & {"1", "2"})
+    captured = False
     if ok:
         z0, obj_z0 = ph.palm_pose()[0][2], pose_w[2]
         n_lift = int(LIFT_TIME / (dt * CHECK_STEPS))
@@ -299,14 +309,13 @@ def run_barrett_grasp(
         for _ in range(int(0.2 / (dt * CHECK_STEPS))):
             if not (ok := advance()):
                 break
-        lifted = ok and ph.object_pose_world()[2] - obj_z0 > CAPTURE_SHARE * LIFT_HEIGHT
+        captured = ok and ph.object_pose_world()[2] - obj_z0 > CAPTURE_SHARE * LIFT_HEIGHT
     return BarrettOutcome(
         encoders=encoders,
         broke_away=broke,
         final_pose=pose_h,
         final_pose_world=pose_w,
         captured=bool(captured),
-        lifted=bool(lifted),
         links_on_object=links,
         touched_parts=parts,
         status="ok" if ok else "diverged",

@@ -1,16 +1,16 @@
 """The Barrett ``dynamic`` generator (Sec. 3.2, Fig. 10): a MuJoCo grasp per sample.
 
 "The initial mug position was fixed, while several stable orientations were sampled":
-each sample draws one of the object's resting poses (by its quasi-static probability)
-and a uniform yaw about the vertical, rests the object so under the palm axis, and runs
+each sample draws a pose class (the rests' labels: upright, inverted, side for a mug)
+uniformly, then one rest of that class by its quasi-static probability, and a uniform
+yaw about the vertical, rests the object so under the palm axis, and runs
 :func:`simplehands.sim.barrett_episode.run_barrett_grasp`. The table's ``hand`` is a
 :class:`~simplehands.hands.barrett.BarrettHandSpec` dict; its ``friction`` is the
 object's and the table's.
 
 Besides the schema's columns a row carries ``record``: a JSON object of what the
 simulator saw (the resting pose's label, the links on the object, which object parts
-they touch and what those parts are, the TorqueSwitch trips, whether the lift raised
-the object), from which ``localize clusters`` explains its outliers.
+they touch and what those parts are, the TorqueSwitch trips), from which ``localize clusters`` explains its outliers.
 """
 
 from __future__ import annotations
@@ -67,11 +67,18 @@ def part_kind(obj: Any, index: int) -> str:
 
 
 def draw_start(spec: TableSpec, *, rng: np.random.Generator) -> tuple[np.ndarray, str]:
-    """The sample's resting orientation (wxyz, world) and the rest's label."""
+    """The sample's resting orientation (wxyz, world) and the rest's label.
+
+    Classes are drawn alike (an experimenter places the mug each way, Sec. 3.2): the
+    quasi-static probabilities would give a mug on its side five grasps in six.
+    """
     obj = object_of(spec)
     rests = _rests(obj)
-    poses, face = sample_resting_poses(obj, 1, rng=rng, poses=rests)
-    return poses[0, 3:], rests[int(face[0])].label
+    labels = sorted({r.label for r in rests})
+    label = labels[int(rng.integers(len(labels)))]
+    members = tuple(r for r in rests if r.label == label)
+    poses, _ = sample_resting_poses(obj, 1, rng=rng, poses=members)
+    return poses[0, 3:], label
 
 
 def outcome_row(
@@ -85,7 +92,6 @@ def outcome_row(
         "links_on_object": list(out.links_on_object),
         "parts_touched": [part_kind(obj, i) for i in out.touched_parts],
         "broke_away": [bool(b) for b in out.broke_away],
-        "lifted": bool(out.lifted),
     }
     return {
         "hand_digest": barrett_digest(hand),

@@ -1,0 +1,145 @@
+"""``localize clusters``: unsupervised clusters in sensor space, outliers explained."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pytest
+from click.testing import CliRunner
+
+from simplehands.cli.main import cli
+from simplehands.errors import ParameterError
+from simplehands.localize.clusters import cluster_table, rms_spread
+
+#: Blob standard deviation (rad) and centre distance: separated by 30 sigma.
+SIGMA = 0.01
+CENTRES = {"upright": (0.3, 0.3, 0.1), "inverted": (0.6, 0.2, 0.4), "side": (0.1, 0.7, 0.7)}
+
+
+def _table(n: int = 20, *, seed: int = 0) -> pa.Table:
+    rng = np.random.default_rng(seed)
+    rows: list[dict] = []  # type: ignore[type-arg]
+    for label, c in CENTRES.items():
+        for _ in range(n):
+            rows.append({"enc": rng.normal(c, SIGMA), "pose": label, "ok": True, "parts": []})
+    # Outliers far from every blob: a failed capture, a finger on the handle, and one
+    # with nothing recorded against it.
+    rows.append({"enc": [1.2, 1.2, 0.0], "pose": "side", "ok": False, "parts": []})
+    rows.append({"enc": [0.0, 0.0, 1.3], "pose": "upright", "ok": True, "parts": ["handle"]})
+    rows.append({"enc": [1.3, 0.0, 1.3], "pose": "inverted", "ok": True, "parts": ["wall"]})
+    return pa.table(
+        {
+            "sample_id": list(range(len(rows))),
+            "encoders": [list(map(float, r["enc"])) for r in rows],
+            "status": ["ok"] * len(rows),
+            "success": [r["ok"] for r in rows],
+            "record": [
+                json.dumps(
+                    {
+                        "resting_pose": r["pose"],
+                        "parts_touched": r["parts"],
+                        "links_on_object": ["dist_1"],
+                        "broke_away": [False, False, False],
+                    }
+                )
+                for r in rows
+            ],
+        }
+    )
+
+
+def test_finds_the_blobs_without_labels_and_explains_the_outliers() -> None:
+    report = cluster_table(_table())
+    assert len(report.clusters) == 3
+    assert {c.resting_pose for c in report.clusters} == set(CENTRES)
+    for c in report.clusters:
+        assert c.size == 20 and c.purity == 1.0
+        # RMS distance of a 3-d Gaussian to its mean: sigma sqrt(3), within sampling.
+        assert 0.6 * SIGMA * np.sqrt(3) < c.spread < 1.4 * SIGMA * np.sqrt(3)
+    reasons = {o.sample_id: o.reason for o in report.outliers}
+    assert set(reasons) == {60, 61, 62}
+    assert reasons[60].startswith("failed capture")
+    assert reasons[61].startswith("finger on the handle")
+    assert reasons[62].startswith("no handle contact or failed capture: inverted pose")
+
+
+def test_spread_and_bad_input() -> None:
+    x = np.array([[0.0, 0.0], [2.0, 0.0]])
+    assert rms_spread(x) == pytest.approx(1.0)
+    assert rms_spread(x[:1]) == 0.0
+    with pytest.raises(ParameterError, match="min_cluster_size"):
+        cluster_table(_table(), min_cluster_size=1)
+
+
+def test_cli_on_a_small_barrett_table(tmp_path: Path) -> None:
+    out = tmp_path / "t"
+    runner = CliRunner()
+    build = runner.invoke(
+        cli,
+        [
+            "table",
+            "build",
+            "--hand",
+            "barrett",
+            "--object",
+            "mug",
+            "--samples",
+            "8",
+            "--chunk-size",
+            "8",
+            "--workers",
+            "1",
+            "--out",
+            str(out),
+            "--json",
+        ],
+    )
+    assert build.exit_code == 0, build.output
+    res = runner.invoke(
+        cli, ["localize", "clusters", str(out), "--min-cluster-size", "2", "--json"]
+    )
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.output)
+    assert set(doc) >= {"clusters", "outliers"}
+    total = sum(c["size"] for c in doc["clusters"]) + len(doc["outliers"])
+    assert total == 8
+    for c in doc["clusters"]:
+        assert set(c) == {"size", "resting_pose", "purity", "spread"}
+        assert c["resting_pose"] in ("upright", "inverted", "side")
+    for o in doc["outliers"]:
+        assert set(o) == {"sample_id", "reason"} and o["reason"]
+
+
+@pytest.mark.slow
+def test_dynamic_mug_table_separates_the_three_resting_classes(tmp_path: Path) -> None:
+    """The issue's done-when on a 60-grasp table (about a minute on two cores)."""
+    out = tmp_path / "t"
+    build = CliRunner().invoke(
+        cli,
+        [
+            "table",
+            "build",
+            "--hand",
+            "barrett",
+            "--object",
+            "mug",
+            "--samples",
+            "60",
+            "--workers",
+            "2",
+            "--out",
+            str(out),
+            "--json",
+        ],
+    )
+    assert build.exit_code == 0, build.output
+    from simplehands.tables.storage import load
+
+    report = cluster_table(load(out)[0])
+    dominant = {c.resting_pose for c in report.clusters}
+    assert dominant == {"upright", "inverted", "side"}
+    assert all(c.purity >= 0.9 for c in report.clusters)
+    assert report.outliers  # the handle and failed captures of Fig. 10
