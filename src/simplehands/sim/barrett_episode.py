@@ -18,11 +18,10 @@ not).
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
-
-import copy
 
 import mujoco
 import numpy as np
@@ -290,8 +289,8 @@ def run_barrett_grasp(
     while ok and ph.time < t_end:
         ok = advance()
         trip = ph.engaged() & ph.proximal_on_object() & (ph.clutch_torque() > hand.breakaway_torque)
-        for i in np.nonzero(trip)[0]:
-            ph.break_away(int(i))
+        for finger in np.nonzero(trip)[0]:
+            ph.break_away(int(finger))
         if ph.time > ramp_end and ph.hand_speed() < SETTLE_SPEED:
             break
     encoders = ph.encoders()

@@ -10,7 +10,8 @@ object's and the table's.
 
 Besides the schema's columns a row carries ``record``: a JSON object of what the
 simulator saw (the resting pose's label, the links on the object, which object parts
-they touch and what those parts are, the TorqueSwitch trips), from which ``localize clusters`` explains its outliers.
+they touch and what those parts are, the TorqueSwitch trips), from which
+``localize clusters`` explains its outliers.
 """
 
 from __future__ import annotations
