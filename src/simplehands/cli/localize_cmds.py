@@ -81,7 +81,7 @@ def _with(options: list[Any]) -> Any:
 
 
 @click.command()
-@click.argument("table_dir", type=click.Path(path_type=Path))
+@click.argument("table_dirs", nargs=-1, required=True, type=click.Path(path_type=Path))
 @click.option(
     "--out",
     "out_file",
@@ -91,13 +91,16 @@ def _with(options: list[Any]) -> Any:
 )
 @_with(settings_options)
 @json_option
-def fit(table_dir: Path, out_file: Path, as_json: bool, **settings: Any) -> None:
-    """Fit a localizer on the grasp table in TABLE_DIR and save it to OUT."""
+def fit(table_dirs: tuple[Path, ...], out_file: Path, as_json: bool, **settings: Any) -> None:
+    """Fit a localizer on the grasp table(s) in TABLE_DIRS and save it to OUT.
+
+    Several tables (measured and simulated, of one hand and object) are merged."""
     from simplehands.localize.from_table import fit_table
+    from simplehands.tables.importer import merge_tables
     from simplehands.tables.storage import load
 
     st = _settings(**settings)  # validated before any work
-    table, spec = load(table_dir)
+    table, spec = merge_tables([load(d) for d in table_dirs])
     model = fit_table(table, spec, st)
     model.save(out_file)
     result = {
@@ -122,23 +125,53 @@ def fit(table_dir: Path, out_file: Path, as_json: bool, **settings: Any) -> None
     "--encoders",
     type=float,
     multiple=True,
-    required=True,
     help="Encoder values, rad (repeat, or give them after the option).",
 )
 @click.option("--actuator", type=float, default=None, help="Actuator coordinate, rad.")
 @click.option("--load", type=float, default=None, help="Wrist load after the withdraw, N.")
+@click.option(
+    "--batch",
+    "batch_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="CSV of grasps (enc_1..enc_N[, actuator]): one prediction per row.",
+)
+@click.option(
+    "--out",
+    "out_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="With --batch: write the predictions as CSV here (else JSON on stdout).",
+)
 @json_option
 def predict(
     model_file: Path,
     encoders: tuple[float, ...],
     actuator: float | None,
     load: float | None,
+    batch_file: Path | None,
+    out_file: Path | None,
     as_json: bool,
 ) -> None:
     """Localize one grasp from its encoder values with the model in MODEL_FILE."""
     from simplehands.errors import ParameterError
     from simplehands.localize.from_table import load_model
 
+    if batch_file is not None:
+        if encoders:
+            raise ParameterError("--encoders", list(encoders), "unset with --batch")
+        from simplehands.localize.batch import predict_batch
+
+        result = predict_batch(load_model(model_file), batch_file, out_file)
+        emit(
+            result,
+            as_json,
+            summary=f"{result['rows']} predictions"
+            + (f" written to {out_file}" if out_file else ""),
+        )
+        return
+    if not encoders:
+        raise ParameterError("--encoders", None, "encoder values, or --batch FILE.csv")
     model = load_model(model_file)
     values = list(encoders)
     if model.settings.use_actuator:

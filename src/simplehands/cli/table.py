@@ -10,6 +10,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "build": ("simplehands.cli.table_cmds:build", "Build a grasp table (Parquet, Dask)."),
     "info": ("simplehands.cli.table_cmds:info", "Summarize a grasp table."),
     "plot": ("simplehands.cli.table_cmds:plot", "Plot a table in encoder space (Fig. 11)."),
+    "import": ("simplehands.cli.table_import:import_", "A measured grasp table from a CSV file."),
 }
 
 

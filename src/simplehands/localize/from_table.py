@@ -38,6 +38,12 @@ def fit_table(
     """Fit a localizer on the rows of a grasp table that did not diverge."""
     check_columns(table)
     settings = settings or LocalizerSettings()
+    if settings.use_actuator and table.column("actuator").null_count == table.num_rows:
+        # Tables without an actuator coordinate (the Barrett's motors are read through
+        # its seven joint encoders; measured rows may lack it) fit on the encoders alone.
+        from dataclasses import replace
+
+        settings = replace(settings, use_actuator=False)
     # Diverged rows have no readings; a settle timeout still leaves encoders to read.
     ok = np.asarray(table.column("status").to_pylist()) != "diverged"
     table = table.filter(pa.array(ok))

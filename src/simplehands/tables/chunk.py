@@ -39,6 +39,12 @@ def sample_rng(seed: int, sample_id: int) -> np.random.Generator:
 
 def resolve_generator(name: str) -> SampleFunction:
     """The sample function of generator ``name`` (a built-in or ``module:function``)."""
+    if name == "measured":
+        from simplehands.errors import ParameterError
+
+        raise ParameterError(
+            "generator", name, "a simulating generator (measured tables are imported)"
+        )
     module_name, attr = GENERATOR_FUNCTIONS.get(name, name).split(":")
     fn: SampleFunction = getattr(importlib.import_module(module_name), attr)
     return fn

@@ -19,7 +19,7 @@ from typing import Any
 
 from simplehands.errors import ParameterError, SimpleHandsError
 
-GENERATORS = ("dynamic", "kinematic", "refine", "barrett-dynamic")
+GENERATORS = ("dynamic", "kinematic", "refine", "barrett-dynamic", "measured")
 SCENES = ("table", "palm", "bin")
 SAMPLERS = ("resting", "uniform", "disk")
 
