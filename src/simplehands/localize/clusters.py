@@ -135,6 +135,8 @@ def explain(record: dict[str, Any] | None, success: bool | None, status: str) ->
         return "failed capture: the object did not come up with the lift"
     if not record:
         return "no simulator record (a measured row): low density in sensor space"
+    if record.get("start_contact"):
+        return "the open hand touched the object at the start (no clear placement found)"
     if "handle" in record.get("parts_touched", []):
         links = ", ".join(record.get("links_on_object", []))
         return f"finger on the handle (links on the mug: {links})"

@@ -27,6 +27,8 @@ GENERATOR_FUNCTIONS: dict[str, str] = {
     "kinematic": "simplehands.tables.generators.kinematic:sample",
     "refine": "simplehands.tables.generators.refine:sample",
     "barrett-dynamic": "simplehands.tables.generators.barrett_dynamic:sample",
+    "barrett-kinematic": "simplehands.tables.generators.barrett_kinematic:sample",
+    "barrett-refine": "simplehands.tables.generators.barrett_refine:sample",
 }
 
 SampleFunction = Callable[..., dict[str, Any]]

@@ -19,7 +19,15 @@ from typing import Any
 
 from simplehands.errors import ParameterError, SimpleHandsError
 
-GENERATORS = ("dynamic", "kinematic", "refine", "barrett-dynamic", "measured")
+GENERATORS = (
+    "dynamic",
+    "kinematic",
+    "refine",
+    "barrett-dynamic",
+    "barrett-kinematic",
+    "barrett-refine",
+    "measured",
+)
 SCENES = ("table", "palm", "bin")
 SAMPLERS = ("resting", "uniform", "disk")
 

@@ -3,7 +3,9 @@
 "The initial mug position was fixed, while several stable orientations were sampled":
 each sample draws a pose class (the rests' labels: upright, inverted, side for a mug)
 uniformly, then one rest of that class by its quasi-static probability, and a uniform
-yaw about the vertical, rests the object so under the palm axis, and runs
+yaw about the vertical (redrawn, up to ``MAX_TRIES`` times, until the open hand is
+clear of the object: the experimenter sets the mug down between the open fingers),
+rests the object so under the palm axis, and runs
 :func:`simplehands.sim.barrett_episode.run_barrett_grasp`. The table's ``hand`` is a
 :class:`~simplehands.hands.barrett.BarrettHandSpec` dict; its ``friction`` is the
 object's and the table's.
@@ -46,6 +48,11 @@ def barrett_digest(hand: BarrettHandSpec) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+#: Draws of the yaw (and offset) before a start that touches the open hand is kept; such
+#: a sample is recorded with ``start_contact`` true.
+MAX_TRIES = 50
+
+
 @functools.lru_cache(maxsize=8)
 def _rests(obj: Any) -> tuple[RestingPose, ...]:
     return resting_poses(obj)
@@ -67,29 +74,56 @@ def part_kind(obj: Any, index: int) -> str:
     return str(kind(index)) if callable(kind) else "part"
 
 
-def draw_start(spec: TableSpec, *, rng: np.random.Generator) -> tuple[np.ndarray, str]:
-    """The sample's resting orientation (wxyz, world) and the rest's label.
+def draw_start(
+    spec: TableSpec, *, rng: np.random.Generator, offset_radius: float = 0.0
+) -> tuple[np.ndarray, str, bool]:
+    """The sample's start: world pose ``[x, y, z, qw, qx, qy, qz]`` resting on the
+    table, the rest's label, and whether the open hand is clear of it.
 
     Classes are drawn alike (an experimenter places the mug each way, Sec. 3.2): the
-    quasi-static probabilities would give a mug on its side five grasps in six.
+    quasi-static probabilities would give a mug on its side five grasps in six. Within
+    the class a rest is drawn by its probability, then a uniform yaw and (kinematic
+    tables) a uniform offset in a disk of ``offset_radius``, redrawn until clear.
     """
     obj = object_of(spec)
     rests = _rests(obj)
     labels = sorted({r.label for r in rests})
     label = labels[int(rng.integers(len(labels)))]
     members = tuple(r for r in rests if r.label == label)
-    poses, _ = sample_resting_poses(obj, 1, rng=rng, poses=members)
-    return poses[0, 3:], label
+    closer = _closer(barrett_of(spec), obj, float(spec.friction))
+    clear = False
+    for _ in range(MAX_TRIES):
+        poses, _ = sample_resting_poses(obj, 1, rng=rng, poses=members)
+        pose = np.array(object_start_pose(obj, poses[0, 3:]))
+        if offset_radius > 0.0:
+            r, phi = offset_radius * np.sqrt(rng.uniform()), rng.uniform(0.0, 2.0 * np.pi)
+            pose[:2] += (r * np.cos(phi), r * np.sin(phi))
+        if clear := closer.clear(pose):
+            break
+    return pose, label, bool(clear)
+
+
+@functools.lru_cache(maxsize=4)
+def _closer(hand: BarrettHandSpec, obj: Any, friction: float) -> Any:
+    from simplehands.sim.barrett_kinematic import KinematicCloser
+
+    return KinematicCloser(_physics(hand, obj, friction))
 
 
 def outcome_row(
-    spec: TableSpec, hand: BarrettHandSpec, quat: Any, label: str, out: BarrettOutcome
+    spec: TableSpec,
+    hand: BarrettHandSpec,
+    pose: Any,
+    label: str,
+    clear: bool,
+    out: BarrettOutcome,
 ) -> dict[str, Any]:
     """A grasp-table row from a Barrett outcome."""
     obj = object_of(spec)
     record = {
         "hand": "barrett",
         "resting_pose": label,
+        "start_contact": not clear,
         "links_on_object": list(out.links_on_object),
         "parts_touched": [part_kind(obj, i) for i in out.touched_parts],
         "broke_away": [bool(b) for b in out.broke_away],
@@ -100,7 +134,7 @@ def outcome_row(
         "friction": float(spec.friction),
         "object_count": 1,
         "bin_seed": None,
-        "init_pose": [float(v) for v in object_start_pose(obj, quat)],
+        "init_pose": [float(v) for v in pose],
         "grasp_xy_yaw": [0.0, 0.0, 0.0],
         "encoders": [float(v) for v in out.encoders],
         "actuator": None,
@@ -123,7 +157,7 @@ def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict
     """One dynamic Barrett grasp-table row."""
     hand = barrett_of(spec)
     obj = object_of(spec)
-    quat, label = draw_start(spec, rng=rng)
+    pose, label, clear = draw_start(spec, rng=rng)
     ph = _physics(hand, obj, float(spec.friction))
-    out = run_barrett_grasp(hand, ph.scene, quat, physics=ph)
-    return outcome_row(spec, hand, quat, label, out)
+    out = run_barrett_grasp(hand, ph.scene, pose[3:], physics=ph)
+    return outcome_row(spec, hand, pose, label, clear, out)
