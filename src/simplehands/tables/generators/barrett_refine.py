@@ -14,9 +14,9 @@ footprint, a third of its bounding radius). A pose where no small move lowers F 
 statically stable: the energy a move would release does not pay the friction it must
 overcome. Moves that would let a finger that touched the object close past it are
 refused: the motor potential keeps falling as a finger closes on nothing, so without
-this the "minimum" would be a hand that lets go. Because F(q_0) = E(q_0) and the best F seen is kept, the refined energy never
-exceeds the kinematic one (E <= F <= E_0). docs/derivations/barrett-refine.md gives the
-reasons for this energy.
+this the "minimum" would be a hand that lets go. Because F(q_0) = E(q_0) and the best
+F seen is kept, the refined energy never exceeds the kinematic one (E <= F <= E_0).
+docs/derivations/barrett-refine.md gives the reasons for this energy.
 """
 
 from __future__ import annotations
