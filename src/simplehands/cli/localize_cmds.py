@@ -284,20 +284,47 @@ def _eval_text(r: dict[str, Any]) -> str:
 @_with(settings_options)
 @json_option
 def ambiguity(table_dir: Path, as_json: bool, **settings: Any) -> None:
-    """Pose-class pairs of TABLE_DIR that overlap in encoder space, and how much."""
-    from simplehands.localize.ambiguity import class_overlaps
+    """Pose-class pairs of TABLE_DIR that overlap in encoder space, and how much.
+
+    A continuous (kinematic) table without discrete pose classes is clustered in pose
+    space first; the overlaps are then those of the pose clusters."""
+    from simplehands.localize.ambiguity import class_overlaps, table_overlaps
     from simplehands.localize.from_table import fit_table
     from simplehands.tables.storage import load
 
     st = _settings(**settings)
     table, spec = load(table_dir)
     model = fit_table(table, spec, st)
-    pairs = class_overlaps(model)
-    result = {"pose_classes": model.n_classes, "pairs": pairs}
-    lines = [f"{model.n_classes} pose classes; overlapping pairs:"]
+    if model.n_classes >= 2:
+        pairs = class_overlaps(model)
+        result = {"pose_classes": model.n_classes, "grouping": "pose classes", "pairs": pairs}
+    else:
+        import numpy as np
+
+        from simplehands.localize.features import table_features, table_poses
+
+        ok = np.asarray(table.column("status").to_pylist()) != "diverged"
+        table = table.filter(ok)
+        poses = table_poses(table)
+        poses[np.asarray(table.column("n_held").to_pylist()) != 1] = np.nan
+        labels, pairs = table_overlaps(
+            table_features(table, use_actuator=False),
+            poses,
+            n_neighbors=st.n_neighbors,
+            share=st.ambiguity_share,
+            position_tol=st.position_tol,
+            angle_tol=st.angle_tol,
+            min_cluster_size=st.min_class_size,
+        )
+        result = {
+            "pose_classes": int(labels.max() + 1),
+            "grouping": "pose clusters (continuous table: poses clustered first)",
+            "pairs": pairs,
+        }
+    lines = [f"{result['pose_classes']} {result['grouping']}; overlapping pairs:"]
     lines += [
         f"  {p['classes'][0]} ~ {p['classes'][1]}: overlap {100 * p['overlap']:.1f}%"
         f"{'  FLAGGED' if p['flagged'] else ''} (example sample {p['example']})"
-        for p in pairs
+        for p in result["pairs"]
     ] or ["  none"]
     emit(result, as_json, summary="\n".join(lines))
