@@ -17,21 +17,47 @@ from simplehands.cli.output import emit, json_option
     required=True,
     help="Folder for the PNG files and summary.json.",
 )
+@click.option(
+    "--section",
+    type=click.Choice(["2", "3"]),
+    default="2",
+    show_default=True,
+    help="2: Figs. 4-9 (analysis); 3: Figs. 10-12 (Barrett hand and mug, simulated tables).",
+)
+@click.option(
+    "--samples",
+    type=int,
+    default=60,
+    show_default=True,
+    help="Section 3: grasps in each table.",
+)
 @json_option
-def figures(out_dir: Path, as_json: bool) -> None:
-    """Write the paper's Figs. 4-9 and the numbers behind them into OUT."""
+def figures(out_dir: Path, section: str, samples: int, as_json: bool) -> None:
+    """Write the paper's Figs. 4-9 (or, with --section 3, Figs. 10-12) and the numbers
+    behind them into OUT."""
+    if section == "3":
+        from simplehands.cli.sim_grasp import _prepare_gl
+        from simplehands.errors import check_int_range
+
+        check_int_range("--samples", samples, 10)
+        _prepare_gl()
+        from simplehands.tasks.section3 import reproduce
+
+        summary = reproduce(out_dir, samples=samples)
+        emit(summary, as_json, summary=_summary_text(summary, out_dir, "Section 3"))
+        return
     from simplehands.tasks.section2 import reproduce_all
 
     summary = reproduce_all(out_dir)
     emit(summary, as_json, summary=_summary_text(summary, out_dir))
 
 
-def _summary_text(summary: dict[str, object], out_dir: Path) -> str:
+def _summary_text(summary: dict[str, object], out_dir: Path, name: str = "Section 2") -> str:
     import json
 
     from simplehands.cli.output import to_jsonable
 
-    lines = [f"Section 2 reproduced into {out_dir}/ (figures + summary.json)"]
+    lines = [f"{name} reproduced into {out_dir}/ (figures + the JSON of the numbers)"]
     for key, value in summary.items():
         text = json.dumps(to_jsonable(value))
         lines.append(f"  {key}: {text if len(text) < 300 else text[:297] + '...'}")
