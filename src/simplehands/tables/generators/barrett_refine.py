@@ -8,15 +8,19 @@ moves the object on the table (x, y and yaw; it keeps its resting face) to lower
     F(q) = E(q) + mu m g (|p - p_0| + rho |yaw - yaw_0|),
 
 where E is the closed hand's motor-plus-gravity potential at pose q (the fingers
-re-closed kinematically there) and the second term the work friction with the table
-takes to slide the object from its kinematic pose p_0 (rho: the friction radius of its
-footprint, a third of its bounding radius). A pose where no small move lowers F is
-statically stable: the energy a move would release does not pay the friction it must
-overcome. Moves that would let a finger that touched the object close past it are
-refused: the motor potential keeps falling as a finger closes on nothing, so without
-this the "minimum" would be a hand that lets go. Because F(q_0) = E(q_0) and the best
-F seen is kept, the refined energy never exceeds the kinematic one (E <= F <= E_0).
-docs/derivations/barrett-refine.md gives the reasons for this energy.
+re-closed kinematically there) and the second term the work friction takes to slide the
+object from its kinematic pose p_0, on the table (mu_table m g) and along the fingers
+that squeeze it (mu_hand times each touching finger's stall torque over its lever);
+rho is the friction radius of the footprint, a third of the bounding radius. A pose
+where no small move lowers F is statically stable: the energy a move would release does
+not pay the friction it must overcome.
+
+Moves are refused that would let a finger that touched the object close past it (the
+motor potential keeps falling as a finger closes on nothing, so the "minimum" would be
+a hand that lets go) or that would need a finger to open (the Barrett's worm drives
+cannot be back-driven: the object is squeezed, it never pushes a finger back). Because
+F(q_0) = E(q_0) and the best F seen is kept, the refined energy never exceeds the
+kinematic one (E <= F <= E_0). docs/derivations/barrett-refine.md gives the reasons.
 """
 
 from __future__ import annotations
@@ -41,6 +45,9 @@ STEP_XY = 0.003
 STEP_YAW = math.radians(4.0)
 STEP_FINAL = 0.1
 T0_SHARE = 0.5
+#: A move may open no finger's drive (proximal + distal) by more than this (rad): about
+#: the encoder resolution, so the scan's discretisation does not block every move.
+OPEN_TOL = 2e-3
 
 
 def _moved(pose0: np.ndarray, dx: float, dy: float, dyaw: float) -> np.ndarray:
@@ -71,10 +78,19 @@ def refine(
     obj = object_of(spec)
     hand = barrett_of(spec)
     mu_mg = float(spec.friction) * float(obj.mass) * GRAVITY
+    # The squeeze: each touching finger presses with about its stall torque over its
+    # lever (half the proximal link for a proximal contact, the distal link's middle for a
+    # distal one); sliding the object along the fingers costs mu_hand times that force.
+    levers = {
+        "prox": 0.5 * hand.proximal_length,
+        "dist": hand.proximal_length + 0.5 * hand.distal_length,
+    }
     rho = float(obj.bounding_radius) / 3.0
     grasp0 = closer.close(pose0)
     if grasp0.start_contact:
         return pose0, grasp0, grasp0, 0.0
+    squeeze = sum(hand.motor_torque / levers[t] for t in grasp0.touching if t != "none")
+    mu_mg += hand.friction * squeeze
     best = cur = (0.0, 0.0, 0.0)
     f_best = f_cur = grasp0.energy
     g_best = g_cur = grasp0
