@@ -94,6 +94,7 @@ def refine(
     best = cur = (0.0, 0.0, 0.0)
     f_best = f_cur = grasp0.energy
     g_best = g_cur = grasp0
+    floor = grasp0.encoders[1:].reshape(3, 2).sum(1)
     t0 = T0_SHARE * hand.motor_torque * STEP_YAW
     for i in range(ITERATIONS):
         frac = i / max(ITERATIONS - 1, 1)
@@ -112,10 +113,14 @@ def refine(
             a != "none" and b == "none" for a, b in zip(grasp0.touching, g.touching, strict=True)
         ):
             continue  # a finger would close past the object: no longer a grasp of it
+        drive = g.encoders[1:].reshape(3, 2).sum(1)
+        if np.any(drive < floor - OPEN_TOL):
+            continue  # a finger would have to open: the worm drives cannot be back-driven
         work = mu_mg * (math.hypot(cand[0], cand[1]) + rho * abs(cand[2]))
         f = g.energy + work
         if f <= f_cur or (temp > 0 and rng.uniform() < math.exp(-(f - f_cur) / temp)):
             cur, f_cur, g_cur = cand, f, g
+            floor = np.maximum(floor, drive)  # how far each finger has closed so far
             if f < f_best:
                 best, f_best, g_best = cand, f, g
     work = mu_mg * (math.hypot(best[0], best[1]) + rho * abs(best[2]))

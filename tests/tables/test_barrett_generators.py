@@ -1,0 +1,76 @@
+"""Barrett generators: kinematic closure with the TorqueSwitch, refinement's guarantees."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from simplehands.geometry import make_object, resting_poses
+from simplehands.hands.barrett import BarrettHandSpec
+from simplehands.sim.barrett_episode import BarrettPhysics
+from simplehands.sim.barrett_kinematic import ANGLE_TOL, KinematicCloser
+from simplehands.sim.barrett_scene import BarrettScene, object_start_pose
+from simplehands.tables.chunk import sample_rng
+from simplehands.tables.generators import barrett_kinematic, barrett_refine
+from simplehands.tables.generators.barrett_dynamic import draw_start
+from simplehands.tables.spec import TableSpec
+
+
+def _spec(generator: str) -> TableSpec:
+    return TableSpec(
+        objects="mug",
+        scene="table",
+        generator=generator,
+        samples=4,
+        hand=BarrettHandSpec().to_dict(),
+        friction=0.5,
+    )
+
+
+def test_kinematic_closure_touches_at_the_reported_angles() -> None:
+    hand = BarrettHandSpec()
+    mug = make_object("mug")
+    closer = KinematicCloser(BarrettPhysics(hand, BarrettScene(mug)))
+    up = next(r for r in resting_poses(mug) if r.label == "upright")
+    pose = np.array(object_start_pose(mug, up.quat))
+    assert closer.clear(pose)
+    g = closer.close(pose)
+    assert not g.start_contact and all(t != "none" for t in g.touching)
+    # At the reported angles a finger is free; ANGLE_TOL further in, it touches.
+    for k, touching in zip((1, 2, 3), g.touching, strict=True):
+        prox, dist = g.encoders[2 * k - 1], g.encoders[2 * k]
+        closer._set(pose, {f"prox_{k}": prox, f"dist_{k}": dist})
+        assert not any(closer._touch(k))
+        if touching == "dist" and not g.broke_away[k - 1]:
+            step = {f"prox_{k}": prox + 2 * ANGLE_TOL, f"dist_{k}": dist + 2 * ANGLE_TOL / 3}
+            closer._set(pose, step)
+            assert any(closer._touch(k))
+        # While engaged the distal link follows the proximal one by the coupling ratio.
+        if not g.broke_away[k - 1]:
+            assert abs(dist - hand.coupling_ratio * prox) < 1e-9
+    # Energy: motor potential plus gravity, from its definition.
+    e = -hand.motor_torque * g.encoders[1:].sum() + mug.mass * 9.81 * pose[2]
+    assert abs(g.energy - e) < 1e-9
+
+
+def test_refinement_never_raises_energy_nor_opens_a_finger() -> None:
+    spec = _spec("barrett-refine")
+    for sid in range(3):
+        row = barrett_refine.sample(spec, sid, rng=sample_rng(0, sid))
+        rec = json.loads(row["record"])
+        assert row["energy"] <= rec["energy_before"] + 1e-12
+        before = np.array(row["encoders_before"])[1:].reshape(3, 2).sum(1)
+        after = np.array(row["encoders"])[1:].reshape(3, 2).sum(1)
+        # Quantized readings: allow one encoder step per joint.
+        res = BarrettHandSpec().encoder_resolution
+        assert np.all(after >= before - barrett_refine.OPEN_TOL - 2 * res)
+
+
+def test_kinematic_and_refine_start_from_the_same_sample() -> None:
+    kin = barrett_kinematic.sample(_spec("barrett-kinematic"), 1, rng=sample_rng(0, 1))
+    ref = barrett_refine.sample(_spec("barrett-refine"), 1, rng=sample_rng(0, 1))
+    assert kin["init_pose"] == json.loads(ref["record"])["object_pose_before"]
+    np.testing.assert_allclose(kin["encoders"], ref["encoders_before"])
+    pose, _, clear = draw_start(_spec("barrett-kinematic"), rng=sample_rng(0, 1))
+    assert clear and pose.shape == (7,)
