@@ -74,3 +74,28 @@ def test_kinematic_and_refine_start_from_the_same_sample() -> None:
     np.testing.assert_allclose(kin["encoders"], ref["encoders_before"])
     pose, _, clear = draw_start(_spec("barrett-kinematic"), rng=sample_rng(0, 1))
     assert clear and pose.shape == (7,)
+
+
+def test_a_mesh_object_runs_through_the_dynamic_generator(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Any catalog object works: a tapered frustum as ``mesh:PATH`` (convex, so today's
+    mesh loader accepts it; a scanned mug needs the mesh repair of geometry.mesh)."""
+    import trimesh
+
+    from simplehands.tables.generators import barrett_dynamic
+
+    ang = np.linspace(0.0, 2 * np.pi, 24, endpoint=False)
+    ring = lambda r, z: np.column_stack([r * np.cos(ang), r * np.sin(ang), np.full(24, z)])  # noqa: E731
+    hull = trimesh.convex.convex_hull(np.vstack([ring(0.025, 0.0), ring(0.03, 0.08)]))
+    path = tmp_path / "cup.stl"
+    hull.export(path)
+    spec = TableSpec(
+        objects=f"mesh:{path}",
+        scene="table",
+        generator="barrett-dynamic",
+        samples=1,
+        hand=BarrettHandSpec().to_dict(),
+        friction=0.5,
+    )
+    row = barrett_dynamic.sample(spec, 0, rng=sample_rng(0, 0))
+    assert row["status"] == "ok" and len(row["encoders"]) == 7
+    assert json.loads(row["record"])["resting_pose"] in ("upright", "inverted", "side")

@@ -74,6 +74,15 @@ def part_kind(obj: Any, index: int) -> str:
     return str(kind(index)) if callable(kind) else "part"
 
 
+def rest_class(rest: RestingPose) -> str:
+    """The pose class of a rest: its label if it is a mug class, else the class of its
+    orientation (a ``mesh:PATH`` mug's rests are labelled by hull face; its axis is
+    taken to be the mesh's z, as for the catalog mug)."""
+    from simplehands.geometry.mug import MUG_CLASSES, mug_class
+
+    return rest.label if rest.label in MUG_CLASSES else mug_class(rest.quat)
+
+
 def draw_start(
     spec: TableSpec, *, rng: np.random.Generator, offset_radius: float = 0.0
 ) -> tuple[np.ndarray, str, bool]:
@@ -87,9 +96,10 @@ def draw_start(
     """
     obj = object_of(spec)
     rests = _rests(obj)
-    labels = sorted({r.label for r in rests})
+    classes = [rest_class(r) for r in rests]
+    labels = sorted(set(classes))
     label = labels[int(rng.integers(len(labels)))]
-    members = tuple(r for r in rests if r.label == label)
+    members = tuple(r for r, c in zip(rests, classes, strict=True) if c == label)
     closer = _closer(barrett_of(spec), obj, float(spec.friction))
     clear = False
     for _ in range(MAX_TRIES):
