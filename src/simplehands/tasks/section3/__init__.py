@@ -173,6 +173,7 @@ def reproduce(
             {
                 "resting_pose": c.resting_pose,
                 "size": c.size,
+                "purity": c.purity,
                 "spread_before": s0,
                 "spread_after": s1,
                 "shrink": s0 / s1 if s1 > 0 else math.inf,
