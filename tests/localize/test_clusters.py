@@ -111,6 +111,11 @@ def test_cli_on_a_small_barrett_table(tmp_path: Path) -> None:
         assert c["resting_pose"] in ("upright", "inverted", "side")
     for o in doc["outliers"]:
         assert set(o) == {"sample_id", "reason"} and o["reason"]
+    # table plot draws Fig. 10 for a dynamic Barrett table.
+    png = tmp_path / "fig10.png"
+    res = runner.invoke(cli, ["table", "plot", str(out), "--out", str(png)])
+    assert res.exit_code == 0, res.output
+    assert png.read_bytes()[:4] == b"\x89PNG"
 
 
 @pytest.mark.slow

@@ -152,8 +152,20 @@ def info(table_dir: Path, as_json: bool) -> None:
     "--out", "out_file", required=True, type=click.Path(path_type=Path), help="PNG file to write."
 )
 def plot(table_dir: Path, out_file: Path) -> None:
-    """Scatter the table in encoder space, coloured by final pose class (Fig. 11b)."""
+    """Scatter the table in encoder space, coloured by final pose class (Fig. 11b);
+    a dynamic Barrett table: Fig. 10 (resting poses, outliers, one grasp per cluster)."""
     from simplehands.plots.table import plot_table_file
+    from simplehands.tables.storage import load_metadata
+
+    if load_metadata(table_dir)["spec"].get("generator") == "barrett-dynamic":
+        from simplehands.cli.sim_grasp import _prepare_gl
+
+        _prepare_gl()
+        from simplehands.tasks.section3 import fig10_file
+
+        fig10_file(table_dir, out_file)
+        click.echo(f"wrote {out_file}")
+        return
 
     plot_table_file(table_dir, out_file)
     click.echo(f"wrote {out_file}")

@@ -97,6 +97,25 @@ def _snapshots(table: Any, report: Any) -> tuple[list[tuple[str, Any]], str]:
         return [], f"unavailable: {exc}"
 
 
+def fig10_file(
+    table_dir: str | Path, out_file: str | Path, *, snapshots: bool = True
+) -> dict[str, Any]:
+    """Fig. 10 of any Barrett table: clusters, outliers and one rendered grasp per
+    cluster (replayed from the table's start poses); what ``table plot`` draws."""
+    from simplehands.localize.clusters import cluster_table, resting_labels
+    from simplehands.plots.section3 import plot_fig10
+    from simplehands.tables.storage import load
+
+    table, _ = load(table_dir)
+    report = cluster_table(table)
+    enc = np.array(table.column("encoders").to_pylist(), dtype=np.float64)
+    ids = table.column("sample_id").to_pylist()
+    outl = [(ids.index(o.sample_id), o.sample_id, o.reason) for o in report.outliers]
+    shots, note = _snapshots(table, report) if snapshots else ([], "not asked")
+    save_figure_atomic(plot_fig10(enc, resting_labels(table), outl, shots), Path(out_file))
+    return {"out": str(out_file), **report.to_dict(), "snapshots": note}
+
+
 def _pose_error_mm(pred: Any, true: Any) -> Any:
     return 1e3 * np.linalg.norm(np.asarray(pred)[:, :3] - np.asarray(true)[:, :3], axis=1)
 
