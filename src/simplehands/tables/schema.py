@@ -11,7 +11,7 @@ from typing import Any
 
 import pyarrow as pa
 
-SCHEMA_VERSION = 2  # 2: preparation, closed_encoders
+SCHEMA_VERSION = 3  # 2: preparation, closed_encoders; 3: record
 
 #: Key of the JSON document (spec, versions) in the schema metadata.
 METADATA_KEY = b"simplehands"

@@ -1,0 +1,98 @@
+"""The mug's exact convex decomposition against CoACD on the same solid.
+
+Run as a script (``python benchmarks/bench_mug_decomposition.py [OUT.json]``). Both are
+measured in one run on the same cup (the mug without its handle: CoACD needs one closed
+manifold surface, and the revolved cup is one):
+
+1. ``geometry.mug.Mug`` with no handle parts counted: its 16 wall wedges and bottom, the
+   time to build them and their volume against the closed form of the polygonal cup;
+2. CoACD (its default threshold, as ``geometry.mesh`` uses it) on the cup's closed
+   triangle surface: time, part count, and the volume of the union of its hulls (the
+   hulls overlap little; their summed volume is what a simulator's contacts see).
+
+Prints and writes one JSON object.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import platform
+import sys
+import time
+
+import numpy as np
+
+
+def cup_surface(mug: object, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """A closed triangle surface of the polygonal cup (the mug without its handle)."""
+    h, t = mug.height, mug.wall  # type: ignore[attr-defined]
+    ro0, ro1 = mug.bottom_radius, mug.top_radius  # type: ignore[attr-defined]
+    ri0, ri1 = ro0 - t, ro1 - t
+    ri_t = ri0 + (ri1 - ri0) * t / h
+    # Profile (r, z) going round the cross-section: outer bottom, outer rim, inner rim,
+    # inner bottom, centre of the inner bottom, centre of the outer bottom.
+    profile = [(ro0, 0.0), (ro1, h), (ri1, h), (ri_t, t)]
+    ang = 2.0 * math.pi * (np.arange(n) + 0.5) / n
+    verts = [(r * math.cos(a), r * math.sin(a), z) for r, z in profile for a in ang]
+    verts += [(0.0, 0.0, t), (0.0, 0.0, 0.0)]
+    top_c, bot_c = len(verts) - 2, len(verts) - 1
+    faces = []
+    m = len(profile)
+    for j in range(m - 1):
+        for i in range(n):
+            a, b = j * n + i, j * n + (i + 1) % n
+            c, d = (j + 1) * n + (i + 1) % n, (j + 1) * n + i
+            faces += [(a, b, c), (a, c, d)]
+    inner = (m - 1) * n
+    for i in range(n):  # inner bottom disk and outer bottom disk
+        faces.append((inner + i, inner + (i + 1) % n, top_c))
+        faces.append(((i + 1) % n, i, bot_c))
+    return np.array(verts), np.array(faces)
+
+
+def main() -> dict[str, object]:
+    import coacd
+    import trimesh
+
+    from simplehands.geometry.mug import Mug, convex_mass_properties
+
+    t0 = time.perf_counter()
+    mug = Mug()
+    t_exact = time.perf_counter() - t0
+    cup_parts = mug.shapes()[: mug.n_body_parts]
+    v_exact = sum(convex_mass_properties(s.vertices)[0] for s in cup_parts)
+    verts, faces = cup_surface(mug, mug.n_wall)
+    surface = trimesh.Trimesh(verts, faces, process=True)
+    trimesh.repair.fix_normals(surface)
+    v_surface = float(abs(surface.volume))
+    coacd.set_log_level("error")
+    t0 = time.perf_counter()
+    parts = coacd.run_coacd(coacd.Mesh(surface.vertices, surface.faces), threshold=0.05)
+    t_coacd = time.perf_counter() - t0
+    v_coacd = sum(float(trimesh.convex.convex_hull(p[0]).volume) for p in parts)
+    result = {
+        "machine": platform.platform(),
+        "watertight_surface": bool(surface.is_watertight),
+        "exact": {
+            "parts": len(cup_parts),
+            "seconds": t_exact,
+            "volume_rel_error": v_exact / v_surface - 1.0,
+        },
+        "coacd": {
+            "parts": len(parts),
+            "seconds": t_coacd,
+            "volume_rel_error": v_coacd / v_surface - 1.0,
+        },
+        "speedup": t_coacd / t_exact,
+    }
+    return result
+
+
+if __name__ == "__main__":
+    res = main()
+    text = json.dumps(res, indent=2)
+    print(text)
+    if len(sys.argv) > 1:
+        with open(sys.argv[1], "w", encoding="utf-8") as f:
+            f.write(text + "\n")
