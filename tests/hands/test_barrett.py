@@ -116,3 +116,34 @@ def test_free_fingers_keep_the_coupling_and_blocked_ones_break_away() -> None:
             free.encoders[2::2], hand.coupling_ratio * free.encoders[1::2], atol=COUPLING_TOL
         )
     assert math.isclose(free.encoders[0], hand.spread, abs_tol=0.02)
+
+
+def test_sim_grasp_barrett_json_and_bad_scene() -> None:
+    import subprocess
+    import sys
+
+    res = CliRunner().invoke(
+        cli, ["sim", "grasp", "--hand", "barrett", "--object", "mug", "--seed", "1", "--json"]
+    )
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.output)
+    assert len(doc["encoders"]) == 7 and doc["resting_pose"] in ("upright", "inverted", "side")
+    assert doc["status"] == "ok"
+    bad = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "simplehands.cli.main",
+            "sim",
+            "grasp",
+            "--hand",
+            "barrett",
+            "--scene",
+            "palm",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert bad.returncode == 2 and "--scene" in bad.stderr
+    assert len(bad.stderr.strip().splitlines()) == 1
