@@ -36,6 +36,13 @@ from simplehands.cli.output import emit, json_option
 @click.option("--friction", type=float, default=None, help="Friction coefficient.")
 @click.option("--radius", type=float, default=None, help="Object radius override, m.")
 @click.option("--design", default=None, help="Hand design: default (Sec. 2) or bin (clutter).")
+@click.option(
+    "--hand",
+    "hand_model",
+    type=click.Choice(["simple", "barrett"]),
+    default=None,
+    help="barrett: the BH8-280 of Sec. 3 on the table scene (generator barrett-GENERATOR).",
+)
 @click.option("--shake", is_flag=True, help="Shake the bin before each grasp (bin scene).")
 @click.option("--sweep", is_flag=True, help="Sweep the bin before each grasp (bin scene).")
 @click.option("--quiet", is_flag=True, help="No progress output.")
@@ -56,6 +63,7 @@ def build(
     friction: float | None,
     radius: float | None,
     design: str | None,
+    hand_model: str | None,
     shake: bool,
     sweep: bool,
     quiet: bool,
@@ -80,6 +88,16 @@ def build(
         episode = design_episode | episode
         if friction is None:
             friction = design_friction
+    if hand_model == "barrett":
+        from simplehands.hands.barrett import BarrettHandSpec
+
+        if design is not None:
+            raise ParameterError("--design", design, "unset with --hand barrett")
+        hand = BarrettHandSpec().to_dict()
+        generator = "barrett-" + (generator or "dynamic")
+        scene = scene or "table"
+        if friction is None:
+            friction = BarrettHandSpec().friction
     if shake:
         episode["shake"] = True
     if sweep:
@@ -134,8 +152,20 @@ def info(table_dir: Path, as_json: bool) -> None:
     "--out", "out_file", required=True, type=click.Path(path_type=Path), help="PNG file to write."
 )
 def plot(table_dir: Path, out_file: Path) -> None:
-    """Scatter the table in encoder space, coloured by final pose class (Fig. 11b)."""
+    """Scatter the table in encoder space, coloured by final pose class (Fig. 11b);
+    a dynamic Barrett table: Fig. 10 (resting poses, outliers, one grasp per cluster)."""
     from simplehands.plots.table import plot_table_file
+    from simplehands.tables.storage import load_metadata
+
+    if load_metadata(table_dir)["spec"].get("generator") == "barrett-dynamic":
+        from simplehands.cli.sim_grasp import _prepare_gl
+
+        _prepare_gl()
+        from simplehands.tasks.section3 import fig10_file
+
+        fig10_file(table_dir, out_file)
+        click.echo(f"wrote {out_file}")
+        return
 
     plot_table_file(table_dir, out_file)
     click.echo(f"wrote {out_file}")
