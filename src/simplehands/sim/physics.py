@@ -392,6 +392,18 @@ class Physics:
         """Restore a state from :meth:`get_state`."""
         mujoco.mj_setState(self._m, self._d, state, mujoco.mjtState.mjSTATE_INTEGRATION)
 
+    def restore(self, state: NDArray[np.float64]) -> None:
+        """Start over from a state of :meth:`get_state` (a settled-bin snapshot).
+
+        Everything else is reset first (warning counters, removed objects), so that
+        the simulation continues exactly as it did from the moment the state was
+        taken: the integration state holds all that ``mj_step`` reads.
+        """
+        mujoco.mj_resetData(self._m, self._d)
+        self.set_state(state)
+        self._removed[:] = False
+        mujoco.mj_forward(self._m, self._d)
+
     def _handles(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
         """The raw model and data, for :mod:`simplehands.sim.render` only."""
         return self._m, self._d

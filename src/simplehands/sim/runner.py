@@ -53,6 +53,10 @@ class Runner:
     def chunk_time(self) -> float:
         return self.chunk_steps * self.physics.timestep
 
+    def reset_checks(self) -> None:
+        """Forget the interpenetration count (a restored state starts afresh)."""
+        self._deep = 0
+
     def chunk(self) -> None:
         """Step one chunk; raise :class:`Diverged` if the state went bad."""
         if self.trace is not None:

@@ -171,6 +171,49 @@ class BinSession:
             return False
         return True
 
+    def reset(self) -> None:
+        """Back to the scene's start: an empty bin, objects parked, nothing removed."""
+        self.physics.reset()
+        self._restart()
+
+    def restore(self, snapshot: Any) -> None:
+        """Put the bin into the state of a :class:`~simplehands.sim.snapshot.BinSnapshot`
+        (dropped, settled, maybe shaken and swept): the next :meth:`attempt` runs as if
+        it followed the snapshot's preparation directly."""
+        self.physics.restore(snapshot.state)
+        self._restart()
+        self.broken = not snapshot.ok
+
+    def _restart(self) -> None:
+        self.removed.clear()
+        self.broken = False
+        self.runner.steps = 0
+        self.runner.reset_checks()
+
+    def prepare(self, *, shake: bool = False, sweep: bool = False) -> tuple[bool, str]:
+        """Shake, then sweep, the bin (Sec. 1.1) without grasping.
+
+        Returns
+        -------
+        ok : bool
+            False if the preparation diverged (the session is then broken).
+        detail : str
+            Why it diverged.
+        """
+        ep = self.episode
+        try:
+            if shake:
+                shake_bin(self.runner)
+            if sweep:
+                sweep_bin(self.runner, speed=ep.reach_speed, grasp_offset=ep.sweep_grasp_offset)
+        except Diverged as exc:
+            self.broken = True
+            return False, str(exc)
+        except mujoco.FatalError as exc:
+            self.broken = True
+            return False, f"MuJoCo error: {exc}"
+        return True, ""
+
     @property
     def remaining(self) -> int:
         """Objects still in the bin."""

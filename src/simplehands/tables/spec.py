@@ -85,6 +85,11 @@ class TableSpec:
     episode : dict
         Settings of the grasp episode (``simplehands.sim.EpisodeSpec`` fields, e.g.
         ``{"reach_depth": 0.03}``) for the ``dynamic`` generator; empty = defaults.
+    grasps_per_bin : int
+        Bin scenes with a generator that varies the grasp spot (the bin-picking
+        tables): the ``grasps_per_bin`` samples from ``b * grasps_per_bin`` on grasp
+        bin ``b``, dropped and prepared once (``simplehands.sim.snapshot``); 1 = a
+        fresh bin every sample.
     """
 
     objects: str = "sphere"
@@ -98,6 +103,7 @@ class TableSpec:
     friction: float = 0.0
     object_overrides: dict[str, Any] = field(default_factory=dict)
     episode: dict[str, Any] = field(default_factory=dict)
+    grasps_per_bin: int = 1
 
     def __post_init__(self) -> None:
         if self.scene not in SCENES:
@@ -111,6 +117,14 @@ class TableSpec:
         _check_int("samples", self.samples, 1)
         _check_int("seed", self.seed, 0)
         _check_int("chunk_size", self.chunk_size, 1, 100_000)
+        _check_int("grasps_per_bin", self.grasps_per_bin, 1, 10_000)
+        if self.grasps_per_bin > 1 and (self.scene != "bin" or self.generator in GENERATORS):
+            raise ParameterError(
+                "grasps_per_bin",
+                self.grasps_per_bin,
+                "1, or more for a bin generator that varies the grasp spot "
+                "(the bin-picking tables)",
+            )
         if not (isinstance(self.friction, int | float) and 0.0 <= self.friction < 10.0):
             raise ParameterError("friction", self.friction, "a number in [0, 10)")
         if not isinstance(self.objects, str) or not self.objects:
@@ -136,7 +150,12 @@ class TableSpec:
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON/TOML-able dict; :meth:`from_dict` inverts it."""
-        return asdict(self)
+        d = asdict(self)
+        if d["grasps_per_bin"] == 1:
+            # Left out at its default, so that specs (and digests) of tables made
+            # before the field existed are unchanged.
+            del d["grasps_per_bin"]
+        return d
 
     @property
     def data_dict(self) -> dict[str, Any]:
@@ -186,6 +205,7 @@ class TableSpec:
             "friction": (int, float),
             "object_overrides": dict,
             "episode": dict,
+            "grasps_per_bin": int,
         }
         for key, typ in types.items():
             if key in kwargs and (

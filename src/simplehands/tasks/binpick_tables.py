@@ -42,6 +42,12 @@ from simplehands.tasks.binpick_strategy import (
 #: (module attributes below).
 GENERATOR_OF = {s: s.replace("+", "_") for s in (*STRATEGIES, "mixed")}
 
+#: Samples of a bin table that grasp one dropped and prepared bin (each at its own
+#: spot): the drop and the preparation are half of a grasp's steps, paid once per bin
+#: (docs/guide/performance.md: outcome statistics unchanged, measured). A divisor of
+#: the chunk size, so that no bin is settled by two workers.
+GRASPS_PER_BIN = 10
+
 
 def default_cache() -> Path:
     """``$XDG_CACHE_HOME/simplehands/tables`` (``~/.cache/...`` by default)."""
@@ -96,8 +102,10 @@ def table_spec(
     hand: dict[str, Any],
     friction: float,
     chunk_size: int = 20,
+    grasps_per_bin: int | None = None,
 ) -> TableSpec:
-    """The spec of ``strategy``'s bin table (``samples`` first attempts on fresh bins);
+    """The spec of ``strategy``'s bin table (``samples`` first attempts, each bin
+    grasped by ``grasps_per_bin`` of them, default :data:`GRASPS_PER_BIN`);
     ``strategy="mixed"``: the table shared by every strategy."""
     if strategy != "mixed":
         check_strategy(strategy)
@@ -110,6 +118,7 @@ def table_spec(
         chunk_size=chunk_size,
         hand=hand,
         friction=friction,
+        grasps_per_bin=GRASPS_PER_BIN if grasps_per_bin is None else grasps_per_bin,
     )
 
 
@@ -152,23 +161,56 @@ def fit_localizer(path: Path, settings: Any = None) -> Any:
 
 
 # ------------------------------------------------------------------ generators
+def table_bin_seed(seed: int, bin_index: int) -> int:
+    """Drop seed of bin ``bin_index`` of a table with root ``seed`` (grasps_per_bin > 1):
+    its own stream, apart from every sample's ``SeedSequence(seed, spawn_key=(i,))``."""
+    ss = np.random.SeedSequence(seed, spawn_key=(bin_index, BIN_STREAM))
+    return int(ss.generate_state(1)[0] & 0x7FFFFFFF)
+
+
+#: Second spawn-key entry of the bins' seed streams (samples' keys have one entry).
+BIN_STREAM = 0xB1
+
+
 def _sample(
     strategy: str, spec: TableSpec, sample_id: int, rng: np.random.Generator
 ) -> dict[str, Any]:
-    """One training grasp: a fresh bin, the strategy's preparation and spot, one attempt."""
+    """One training grasp: a bin (fresh, or bin ``sample_id // grasps_per_bin`` of the
+    table), the strategy's preparation and spot, one attempt."""
     from simplehands.sim.episode import bin_episode
     from simplehands.sim.scene import SceneSpec
     from simplehands.sim.session import BinSession
+    from simplehands.sim.snapshot import bin_session, bin_snapshot
 
     hand = hand_of(spec)
     row = base_row(spec, hand)
     scene = SceneSpec(kind="bin", objects=objects_of(spec), friction=spec.friction)
-    bin_seed = int(rng.integers(0, 2**31 - 1))
-    session = BinSession(hand, scene, episode=bin_episode())
-    episode_rng = np.random.default_rng(bin_seed)
-    ok = session.fill(rng=episode_rng)
-    plan = table_plan(strategy, session.reach_limit, rng=rng, heap_x=session.heap_x)
-    att = session.attempt(plan.xy, shake=plan.shake, sweep=plan.sweep, rng=episode_rng)
+    episode = bin_episode()
+    if spec.grasps_per_bin == 1:
+        # A fresh bin every sample; its seed also drives the attempt's encoder noise.
+        bin_seed = int(rng.integers(0, 2**31 - 1))
+        session = BinSession(hand, scene, episode=episode)
+        episode_rng = np.random.default_rng(bin_seed)
+        ok = session.fill(rng=episode_rng)
+        plan = table_plan(strategy, session.reach_limit, rng=rng, heap_x=session.heap_x)
+        att = session.attempt(plan.xy, shake=plan.shake, sweep=plan.sweep, rng=episode_rng)
+        extra_steps, extra_time = 0, 0.0
+    else:
+        # Bin b of the table is dropped and prepared once (a snapshot, per process) and
+        # grasped by its grasps_per_bin samples at their own spots.
+        bin_seed = table_bin_seed(spec.seed, sample_id // spec.grasps_per_bin)
+        session = bin_session(hand, scene, episode)
+        plan = table_plan(strategy, session.reach_limit, rng=rng, heap_x=session.heap_x)
+        snap = bin_snapshot(
+            hand, scene, episode, bin_seed=bin_seed, shake=plan.shake, sweep=plan.sweep
+        )
+        session.restore(snap)
+        ok = snap.ok
+        att = session.attempt(plan.xy, rng=rng)
+        # A row's steps and time are its attempt's, preparation included (as with a
+        # fresh bin), though the preparation ran once for the bin.
+        drop = bin_snapshot(hand, scene, episode, bin_seed=bin_seed)
+        extra_steps, extra_time = snap.steps - drop.steps, snap.sim_time - drop.sim_time
     status = att.status if ok else "diverged"
     n_held = att.n_held
     poses = att.object_poses
@@ -190,8 +232,8 @@ def _sample(
         "success": n_held == 1,
         "energy": None,
         "status": status,
-        "steps": int(att.steps),
-        "sim_time": float(att.sim_time),
+        "steps": int(att.steps) + extra_steps,
+        "sim_time": float(att.sim_time) + extra_time,
     }
     return row
 
