@@ -96,7 +96,19 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--out", required=True)
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
-    results = [run(s, args.samples, args.seed) for s in args.strategies.split(",")]
+    results: list[dict[str, Any]] = []
+    for strategy in args.strategies.split(","):
+        results.append(run(strategy, args.samples, args.seed))
+        _write(args, results, time.perf_counter() - t0)  # after each: a long run keeps its part
+        r = results[-1]
+        print(
+            f"{args.label}: {r['strategy']}: {r['grasps_per_cpu_second']:.2f} grasps/CPU-s, "
+            f"held {r['held_counts']}",
+            flush=True,
+        )
+
+
+def _write(args: argparse.Namespace, results: list[dict[str, Any]], wall: float) -> None:
     doc = {
         "benchmark": "bench_bin_table",
         "label": args.label,
@@ -108,16 +120,11 @@ def main(argv: list[str] | None = None) -> None:
             "mujoco": mujoco.__version__,
             "load_before": os.getloadavg(),
         },
-        "wall_seconds": time.perf_counter() - t0,
+        "wall_seconds": wall,
         "results": results,
     }
     with open(args.out, "w", encoding="utf-8") as f:
         json.dump(doc, f, indent=2)
-    for r in results:
-        print(
-            f"{args.label}: {r['strategy']}: {r['grasps_per_cpu_second']:.2f} grasps/CPU-s, "
-            f"held {r['held_counts']}"
-        )
 
 
 if __name__ == "__main__":

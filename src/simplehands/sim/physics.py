@@ -109,6 +109,18 @@ class Physics:
         bin_id = name2id(mujoco.mjtObj.mjOBJ_BODY, "bin")
         self._bin_mocap = int(m.body_mocapid[bin_id]) if bin_id >= 0 else -1
         self._removed = np.zeros(len(self._obj_body), bool)
+        # Live views into MjData's buffers (they never move for the life of ``_d``) and
+        # preallocated outputs: the per-chunk checks read them with no allocation
+        # beyond what numpy's reductions need (the lean loop of issue 14).
+        d = self._d
+        self._warn = d.warning.number
+        self._bad_mask = np.zeros(len(self._warn), bool)
+        self._bad_mask[self._bad_warnings] = True
+        self._qpos, self._qvel, self._xpos = d.qpos, d.qvel, d.xpos
+        n_h, n_o = len(self._hand_rot_qpos), len(self._obj_body)
+        self._sample = np.empty(n_h + 3 + 3 * n_o)
+        self._sample_obj = self._sample[n_h + 3 :].reshape(n_o, 3)
+        self._flags = np.zeros((n_o + 1, 3), bool)
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -297,9 +309,10 @@ class Physics:
         geom = d.contact.geom[: d.ncon]
         obj = self._geom_obj[geom]  # (k, 2) object index or n
         other = self._geom_kind[geom[:, ::-1]]  # (k, 2) what the other geom is
-        flags = np.zeros((n + 1, 3), bool)
+        flags = self._flags
+        flags[:] = False
         flags[obj, other] = True
-        return flags[:n, 1], flags[:n, 2]
+        return flags[:n, 1].copy(), flags[:n, 2].copy()
 
     def actuator_angle(self) -> float:
         """The actuator coordinate (the motor shaft), rad; NaN for ``three-spring``."""
@@ -346,11 +359,26 @@ class Physics:
             (m), then every object's position (m) with NaN for objects that do not
             touch the hand, so that they never count as moving.
         """
+        out = self._sample
+        h = len(self._hand_rot_qpos)
+        np.take(self._qpos, self._hand_rot_qpos, out=out[:h])
+        out[h : h + 3] = self._xpos[self._palm]
+        if self.n_objects:
+            np.take(self._xpos, self._obj_body, axis=0, out=self._sample_obj)
+            d = self._d
+            if d.ncon:
+                self._touching_into(self._flags)
+                self._sample_obj[~self._flags[: self.n_objects, 1]] = np.nan
+            else:
+                self._sample_obj[:] = np.nan
+        return out.copy()
+
+    def _touching_into(self, flags: NDArray[np.bool_]) -> None:
+        """Fill ``flags`` (n + 1, 3): [object, kind of the other geom] is in contact."""
         d = self._d
-        touching, _ = self.contacts()
-        pts = d.xpos[self._obj_body]
-        pts[~touching] = np.nan
-        return np.concatenate([d.qpos[self._hand_rot_qpos], d.xpos[self._palm], pts.ravel()])
+        geom = d.contact.geom[: d.ncon]
+        flags[:] = False
+        flags[self._geom_obj[geom], self._geom_kind[geom[:, ::-1]]] = True
 
     @property
     def n_hand_angles(self) -> int:
@@ -359,12 +387,13 @@ class Physics:
 
     def divergence(self) -> str:
         """Why the state is broken ('' if it is not): a MuJoCo warning or NaN."""
-        d = self._d
-        # Cheap tests first: this runs once per control chunk.
-        if d.warning.number[self._bad_warnings].any():
-            bad = [w for w in _BAD_WARNINGS if d.warning.number[int(w)] > 0]
+        # Cheap tests first: this runs once per control chunk. Any warning at all is
+        # rare, so one ``any`` over the live counters decides almost every call.
+        warn = self._warn
+        if warn.any() and (warn > 0)[self._bad_mask].any():
+            bad = [w for w in _BAD_WARNINGS if warn[int(w)] > 0]
             return f"MuJoCo warning {bad[0].name}"
-        if not math.isfinite(d.qvel.sum() + d.qpos.sum()):
+        if not math.isfinite(float(self._qvel.sum()) + float(self._qpos.sum())):
             return "non-finite state"
         return ""
 

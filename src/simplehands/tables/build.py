@@ -1,18 +1,16 @@
-"""Building a grasp table: plan the chunks, map them over Dask, keep what is done.
+"""Building a grasp table: plan the chunks, map them over workers, keep what is done.
 
-By default a :class:`distributed.LocalCluster` of worker processes (one thread each,
-since MuJoCo episodes hold the GIL between steps) runs the chunks; ``scheduler`` joins
-an existing cluster instead (its workers must see ``out_dir``, e.g. on a shared
-filesystem). ``workers=0`` runs in this process with no Dask at all (handy for
-debugging and small tables). Each task writes its own part and returns only a
-summary. With ``resume`` the parts already complete are kept and only the missing
-chunks are built; a worker killed mid-chunk has its chunk recomputed by Dask.
+:func:`simplehands.tables.executor.map_jobs` runs the chunks: in this process for one
+chunk, one worker or ``workers=0``; otherwise on a pool of worker processes that
+starts in well under a second; ``scheduler`` joins an existing Dask cluster instead
+(its workers must see ``out_dir``, e.g. on a shared filesystem). Each task writes its
+own part and returns only a summary. With ``resume`` the parts already complete are
+kept and only the missing chunks are built; a worker killed mid-chunk has its chunk
+recomputed.
 """
 
 from __future__ import annotations
 
-import logging
-import os
 import time
 from collections import Counter
 from dataclasses import dataclass, field
@@ -21,6 +19,7 @@ from typing import Any
 
 from simplehands.errors import ParameterError, SimpleHandsError
 from simplehands.tables.chunk import run_chunk
+from simplehands.tables.executor import map_jobs
 from simplehands.tables.progress import Progress
 from simplehands.tables.spec import TableSpec
 from simplehands.tables.storage import inspect_out_dir, staging_dir
@@ -79,7 +78,7 @@ def build_table(
     out_dir : path
         Table folder; refused if it holds anything but parts of this spec's table.
     workers : int, optional
-        Local worker processes (default: the CPU count); 0 = no Dask, in process.
+        Local worker processes (default: the CPU count); 0 = in this process.
     scheduler : str, optional
         Address of an existing Dask scheduler (``tcp://host:8786``).
     resume : bool
@@ -110,11 +109,15 @@ def build_table(
         bar.update(summary["rows"])
 
     try:
-        if todo and workers == 0 and scheduler is None:
-            for chunk in todo:
-                account(run_chunk(spec.to_dict(), chunk, str(out)))
-        elif todo:
-            _run_on_dask(spec, todo, out, workers, scheduler, account)
+        spec_dict, where = spec.to_dict(), str(out.resolve())
+        map_jobs(
+            run_chunk,
+            [(spec_dict, chunk, where) for chunk in todo],
+            account,
+            workers=workers,
+            scheduler=scheduler,
+            keys=[f"chunk-{spec.digest}-{chunk}" for chunk in todo],
+        )
     finally:
         bar.close()
         _remove_empty(staging_dir(out))
@@ -161,50 +164,6 @@ def validate_spec(spec: TableSpec) -> None:
             raise ParameterError(
                 "objects", spec.objects, f"exactly one object for the {spec.scene} scene"
             )
-
-
-def _run_on_dask(
-    spec: TableSpec,
-    todo: list[int],
-    out: Path,
-    workers: int | None,
-    scheduler: str | None,
-    account: Any,
-) -> None:
-    from distributed import Client, LocalCluster, as_completed
-
-    cluster = None
-    if scheduler is None:
-        n = workers or os.cpu_count() or 1
-        cluster = LocalCluster(
-            n_workers=n,
-            threads_per_worker=1,
-            processes=True,
-            # A random port: a fixed one collides with any other cluster on the machine.
-            dashboard_address=":0",
-            silence_logs=logging.ERROR,
-        )
-        client = Client(cluster)
-    else:
-        client = Client(scheduler)
-    try:
-        spec_dict = spec.to_dict()
-        futures = [
-            client.submit(
-                run_chunk, spec_dict, chunk, str(out.resolve()), key=f"chunk-{spec.digest}-{chunk}"
-            )
-            for chunk in todo
-        ]
-        try:
-            for future in as_completed(futures):
-                account(future.result())
-        except BaseException:
-            client.cancel(futures)
-            raise
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
 
 
 def _remove_empty(path: Path) -> None:

@@ -19,7 +19,6 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -554,11 +553,11 @@ def _chain(
 
 
 def _run_parallel(jobs: list[_Bin], workers: int, bar: Any) -> list[dict[str, Any]]:
-    import multiprocessing
+    from simplehands.tables.executor import process_pool
 
     records: list[dict[str, Any]] = []
-    ctx = multiprocessing.get_context("spawn")  # MuJoCo and threads do not fork well
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+    # No more workers than bins: each one only adds start-up.
+    with process_pool(min(workers, len(jobs))) as pool:
         futures = [pool.submit(_run_bin_job, job) for job in jobs]
         try:
             for f, job in zip(futures, jobs, strict=True):

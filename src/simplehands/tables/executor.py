@@ -1,0 +1,208 @@
+"""Where the jobs of a build run: in this process, on a process pool, or on Dask.
+
+A grasp-table build (and a bin-picking campaign) is a list of independent jobs whose
+results come back as small summaries. Three executors run them:
+
+``inline``
+    In this process, one after the other: no start-up at all. Chosen for one job, for
+    one worker, and for ``workers=0``.
+``processes``
+    A pool of spawned worker processes (``concurrent.futures``), one job at a time
+    each; it starts in well under a second, since each worker only imports the
+    library (in parallel with the others). Chosen for several jobs and workers on
+    this machine. A worker that dies (killed, out of memory) loses only its job:
+    the pool is restarted and every unfinished job submitted again, up to
+    :data:`MAX_RESTARTS` times.
+``dask``
+    Dask distributed: ``scheduler`` joins an existing cluster (``tcp://host:8786``,
+    e.g. started by dask-jobqueue on SLURM) whose workers see the output folder; with
+    no scheduler, ``executor="dask"`` starts a local cluster. On one machine a local
+    cluster only adds its start-up (seconds) to what a process pool does, so ``auto``
+    never picks it; it pays where the work spreads over machines.
+
+Jobs are pure functions of their arguments (a table chunk depends only on the spec
+and its index), so the executor never changes a result, only where it is computed.
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+import os
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
+from typing import Any
+
+from simplehands.errors import ParameterError, SimpleHandsError
+
+EXECUTORS = ("auto", "inline", "processes", "dask")
+#: Pool restarts after dead workers before a build gives up.
+MAX_RESTARTS = 3
+
+
+def cpu_count() -> int:
+    """CPUs this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def choose_executor(
+    n_jobs: int, workers: int | None, scheduler: str | None = None, executor: str = "auto"
+) -> str:
+    """The executor that runs ``n_jobs`` jobs (see the module docstring).
+
+    Parameters
+    ----------
+    n_jobs : int
+    workers : int, optional
+        Worker processes; ``None`` = one per CPU; 0 = in this process.
+    scheduler : str, optional
+        A Dask scheduler address: always ``dask``.
+    executor : str
+        ``auto`` or one of the executors, to force it.
+    """
+    if executor not in EXECUTORS:
+        raise ParameterError("executor", executor, f"one of {', '.join(EXECUTORS)}")
+    if workers is not None and (isinstance(workers, bool) or workers < 0):
+        raise ParameterError("--workers", workers, "an integer >= 0")
+    if scheduler is not None:
+        return "dask"
+    if executor != "auto":
+        return executor
+    n = cpu_count() if workers is None else workers
+    return "inline" if n <= 1 or n_jobs <= 1 else "processes"
+
+
+@contextmanager
+def process_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
+    """A pool of ``workers`` spawned processes (MuJoCo and threads do not fork well)."""
+    ctx = multiprocessing.get_context("spawn")
+    pool = ProcessPoolExecutor(max_workers=max(workers, 1), mp_context=ctx)
+    try:
+        yield pool
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
+
+
+def map_jobs(
+    fn: Callable[..., Any],
+    jobs: Sequence[tuple[Any, ...]],
+    on_result: Callable[[Any], None],
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    executor: str = "auto",
+    keys: Sequence[str] | None = None,
+) -> str:
+    """Run ``fn(*job)`` for every job; ``on_result(result)`` as each one finishes.
+
+    Parameters
+    ----------
+    fn : callable
+        Importable by worker processes (a module-level function).
+    jobs : sequence of tuple
+        Arguments of each call.
+    on_result : callable
+        Called in this process, in completion order.
+    workers, scheduler, executor
+        As in :func:`choose_executor`.
+    keys : sequence of str, optional
+        Dask task keys (unique per job), so that a resubmitted build reuses them.
+
+    Returns
+    -------
+    str
+        The executor that ran the jobs.
+    """
+    kind = choose_executor(len(jobs), workers, scheduler, executor)
+    if not jobs:
+        return kind
+    if kind == "inline":
+        for job in jobs:
+            on_result(fn(*job))
+    elif kind == "processes":
+        n = cpu_count() if workers is None else workers
+        _run_processes(fn, list(jobs), on_result, max(min(n, len(jobs)), 1))
+    else:
+        _run_dask(fn, list(jobs), on_result, workers, scheduler, keys)
+    return kind
+
+
+def _run_processes(
+    fn: Callable[..., Any],
+    jobs: list[tuple[Any, ...]],
+    on_result: Callable[[Any], None],
+    workers: int,
+) -> None:
+    todo = dict(enumerate(jobs))
+    for _ in range(MAX_RESTARTS + 1):
+        with process_pool(min(workers, len(todo))) as pool:
+            futures: dict[Future[Any], int] = {pool.submit(fn, *job): i for i, job in todo.items()}
+            broken = False
+            pending = set(futures)
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for f in done:
+                    try:
+                        result = f.result()
+                    except BrokenProcessPool:
+                        broken = True  # a worker died: its job (and the queued ones) again
+                        continue
+                    on_result(result)
+                    del todo[futures[f]]
+            if not broken:
+                return
+    raise SimpleHandsError(
+        f"worker processes died {MAX_RESTARTS + 1} times; {len(todo)} job(s) not done"
+    )
+
+
+def _run_dask(
+    fn: Callable[..., Any],
+    jobs: list[tuple[Any, ...]],
+    on_result: Callable[[Any], None],
+    workers: int | None,
+    scheduler: str | None,
+    keys: Sequence[str] | None,
+) -> None:
+    from distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(
+            n_workers=workers or cpu_count(),
+            threads_per_worker=1,  # MuJoCo episodes hold the GIL between steps
+            processes=True,
+            # A random port: a fixed one collides with any other cluster on the machine.
+            dashboard_address=":0",
+            silence_logs=logging.ERROR,
+        )
+        client = Client(cluster)
+    else:
+        try:
+            client = Client(scheduler, timeout="10s")
+        except OSError as exc:
+            raise SimpleHandsError(
+                f"--scheduler={scheduler!r}: no Dask scheduler answers there ({exc})"
+            ) from None
+    try:
+        futures = [
+            client.submit(fn, *job, **({"key": keys[i]} if keys is not None else {}))
+            for i, job in enumerate(jobs)
+        ]
+        try:
+            for future in as_completed(futures):
+                on_result(future.result())
+        except BaseException:
+            client.cancel(futures)
+            raise
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
