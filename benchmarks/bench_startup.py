@@ -1,0 +1,111 @@
+"""Time from ``simplehands table build`` to its first grasp, this code vs a baseline.
+
+Run as a script; it writes one JSON object (``--out``)::
+
+    python benchmarks/bench_startup.py --baseline /path/to/baseline/src --out startup.json
+
+Each repeat launches ``python -m simplehands.cli.main table build`` of a 10-cylinder
+bin (``--design bin --shake --sweep --samples 40``, so one chunk) with this
+interpreter, alternately on this code and on the baseline's source tree
+(``PYTHONPATH``), and measures the wall time from the launch to the first call of the
+sample function (``_first_grasp.py`` wraps the ``dynamic`` generator to note it); the
+build is then stopped. Everything before that call is start-up: imports, spec
+checks, and the worker pool or Dask cluster.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+HERE = Path(__file__).resolve().parent
+SRC = HERE.parent / "src"
+
+
+def first_grasp_seconds(src: Path, workers: int | None, timeout: float = 120.0) -> float:
+    with tempfile.TemporaryDirectory() as tmp:
+        marker = Path(tmp) / "first"
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join([str(src), str(HERE)])
+        env["SIMPLEHANDS_FIRST_GRASP"] = str(marker)
+        cmd = [
+            sys.executable,
+            "-m",
+            "simplehands.cli.main",
+            "table",
+            "build",
+            "--scene",
+            "bin",
+            "--objects",
+            "cylinder:10",
+            "--design",
+            "bin",
+            "--shake",
+            "--sweep",
+            "--samples",
+            "40",
+            "--generator",
+            "_first_grasp:sample",
+            "--out",
+            str(Path(tmp) / "t"),
+            "--quiet",
+        ]
+        if workers is not None:
+            cmd += ["--workers", str(workers)]
+        t0 = time.time()
+        proc = subprocess.Popen(
+            cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True
+        )
+        try:
+            while not marker.exists():
+                if proc.poll() is not None:
+                    raise RuntimeError(f"build ended first: {proc.stderr.read().decode()[-500:]}")
+                if time.time() - t0 > timeout:
+                    raise RuntimeError("no grasp within the timeout")
+                time.sleep(0.005)
+            time.sleep(0.01)  # the marker's text is written just after it is created
+            return float(marker.read_text()) - t0
+        finally:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--baseline", type=Path, required=True, help="baseline's src folder")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--out", required=True)
+    args = ap.parse_args(argv)
+    times: dict[str, list[float]] = {"this code": [], "baseline": []}
+    for _ in range(args.repeats):  # interleaved, so that load hits both alike
+        times["this code"].append(first_grasp_seconds(SRC, None))
+        times["baseline"].append(first_grasp_seconds(args.baseline, None))
+    doc: dict[str, Any] = {
+        "benchmark": "bench_startup",
+        "command": "table build --scene bin --objects cylinder:10 --design bin --shake "
+        "--sweep --samples 40 (default workers)",
+        "machine": {
+            "platform": platform.platform(),
+            "cpus": os.cpu_count(),
+            "load_before": os.getloadavg(),
+        },
+        "seconds_to_first_grasp": times,
+        "median": {k: statistics.median(v) for k, v in times.items()},
+    }
+    Path(args.out).write_text(json.dumps(doc, indent=2), encoding="utf-8")
+    for k, v in doc["median"].items():
+        print(f"{k}: {v:.2f} s to the first grasp (median of {args.repeats})")
+
+
+if __name__ == "__main__":
+    main()
