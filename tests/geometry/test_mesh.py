@@ -9,7 +9,7 @@ import pytest
 import trimesh
 from scipy.spatial import ConvexHull
 
-from simplehands.errors import ParameterError
+from simplehands.errors import ParameterError, SimpleHandsWarning
 from simplehands.geometry import Box, ObjectSpec, make_object, object_from_dict, parse_object_counts
 from simplehands.geometry.mesh import MeshObject, mesh_volume_of_parts
 
@@ -119,12 +119,75 @@ def test_bad_meshes(tmp_path: Path) -> None:
     with pytest.raises(ParameterError) as info:
         MeshObject.load(garbage)
     assert info.value.name == "mesh"
-    open_box = trimesh.creation.box(extents=(0.01, 0.01, 0.01))
-    with pytest.raises(ParameterError, match="watertight"):
-        MeshObject.from_arrays(open_box.vertices, open_box.faces[:-1])
     flat = trimesh.creation.box(extents=(0.01, 0.01, 1e-6))  # 1e-10 m^3
     with pytest.raises(ParameterError, match="volume"):
         MeshObject.from_arrays(flat.vertices, flat.faces)
     with pytest.raises(ParameterError) as info:
         MeshObject.load(garbage, scale=-1.0)
     assert info.value.name == "scale"
+
+
+def test_a_mesh_with_a_hole_is_repaired_with_a_warning() -> None:
+    box = trimesh.creation.box(extents=(0.04, 0.03, 0.02))
+    with pytest.warns(SimpleHandsWarning, match="repaired"):
+        obj = MeshObject.from_arrays(box.vertices, box.faces[:-1])  # one triangle missing
+    assert obj.volume == pytest.approx(0.04 * 0.03 * 0.02, rel=EXACT_RTOL)
+    assert obj.is_convex
+
+
+def test_a_triangle_soup_with_duplicate_vertices_is_one_closed_solid() -> None:
+    box = trimesh.creation.box(extents=(0.04, 0.03, 0.02))
+    soup = box.vertices[box.faces].reshape(-1, 3)  # every corner repeated per triangle
+    obj = MeshObject.from_arrays(soup, np.arange(len(soup)).reshape(-1, 3))
+    assert obj.volume == pytest.approx(0.04 * 0.03 * 0.02, rel=EXACT_RTOL)
+
+
+@pytest.mark.slow
+def test_a_surface_that_cannot_be_closed_is_decomposed_with_a_warning() -> None:
+    # An open tube: its two rims are 32-gons that hole filling does not close. CoACD
+    # remeshes the open surface as a thin-walled shell, so the solid is the tube's wall.
+    r, h = 0.015, 0.03
+    tube = trimesh.creation.cylinder(radius=r, height=h, sections=32)
+    side = tube.faces[np.abs(tube.face_normals[:, 2]) < 0.5]
+    with pytest.warns(SimpleHandsWarning, match="union of its convex decomposition"):
+        obj = MeshObject.from_arrays(tube.vertices, side)
+    assert 0.0 < obj.volume < np.pi * r**2 * h
+    # The pieces lie along the wall, centred on the tube (the centre of mass is the
+    # origin), and the solid has a proper inertia.
+    radial = np.linalg.norm(np.concatenate(obj.parts)[:, :2], axis=1)
+    assert np.all(radial < r + 0.002)
+    assert np.all(np.linalg.eigvalsh(obj.inertia) > 0)
+
+
+def test_decompositions_are_cached_on_disk(
+    l_mesh: tuple[np.ndarray, np.ndarray], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import coacd
+
+    monkeypatch.setenv("SIMPLEHANDS_CACHE_DIR", str(tmp_path))
+    first = MeshObject.from_arrays(*l_mesh)
+    files = list((tmp_path / "convex").glob("*.npz"))
+    assert len(files) == 1 and not first.is_convex
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise AssertionError("decomposed again despite the cache")
+
+    monkeypatch.setattr(coacd, "run_coacd", refuse)
+    again = MeshObject.from_arrays(*l_mesh)
+    assert all(np.array_equal(a, b) for a, b in zip(first.parts, again.parts, strict=True))
+    # A corrupt file is never trusted: it is decomposed again (and rewritten).
+    files[0].write_bytes(b"PK not really a zip")
+    monkeypatch.undo()
+    monkeypatch.setenv("SIMPLEHANDS_CACHE_DIR", str(tmp_path))
+    third = MeshObject.from_arrays(*l_mesh)
+    assert len(third.parts) == len(first.parts)
+    assert files[0].read_bytes()[:2] == b"PK" and files[0].stat().st_size > 100
+
+
+def test_a_mesh_over_the_face_limit_is_one_line(monkeypatch: pytest.MonkeyPatch) -> None:
+    import simplehands.geometry.mesh as mesh_module
+
+    monkeypatch.setattr(mesh_module, "MAX_FACES", 10)
+    box = trimesh.creation.box(extents=(0.01, 0.01, 0.01))
+    with pytest.raises(ParameterError, match="at most 10 triangles, got 12"):
+        MeshObject.from_arrays(box.vertices, box.faces)

@@ -5,6 +5,14 @@ mug) is decomposed with CoACD into convex pieces, each a ``Shape(kind="mesh")``.
 and coacd are imported here, inside the functions, so ``simplehands.geometry`` stays
 numpy/scipy at import time.
 
+Meshes as scanned or exported from CAD are accepted: duplicate vertices are merged,
+degenerate and repeated triangles dropped, holes filled and normals made outward
+(trimesh); a surface that still is not closed is decomposed as it is (CoACD remeshes
+it into a manifold first) and its solid taken as the union of the convex pieces, with
+a :class:`~simplehands.errors.SimpleHandsWarning`. ``scale`` converts the file's unit
+(0.001 for millimetres). Decompositions are cached on disk
+(:mod:`simplehands.geometry.mesh_cache`), so only the first use of a part pays.
+
 A mesh's symmetry group is taken to be the identity: detecting it from a triangulation
 is not attempted. That is the safe side: symmetric-equivalent poses then look distinct
 (a localizer may report more pose classes than there are), but distinct poses are never
@@ -15,14 +23,18 @@ from __future__ import annotations
 
 import math
 import os
+import sys
+import time
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from simplehands.errors import ParameterError, check_positive
-from simplehands.geometry.objects import PLASTIC_DENSITY
+from simplehands.errors import ParameterError, SimpleHandsWarning, check_positive
+from simplehands.geometry.materials import PLASTIC_DENSITY
+from simplehands.geometry.mesh_cache import load_parts, parts_key, save_parts
 from simplehands.geometry.shapes import Shape
 from simplehands.geometry.symmetry import SymmetryGroup
 
@@ -40,6 +52,21 @@ COACD_THRESHOLD = 0.05
 #: Upper bound on convex pieces; MuJoCo handles dozens easily, and more would slow
 #: every collision check of a bin scene.
 COACD_MAX_PARTS = 32
+
+#: CoACD's search settings besides the threshold (docs/guide/performance.md measures
+#: quality against time): a coarser voxel remesh and a shallower, smaller tree search
+#: than CoACD's defaults, which took minutes on a 2,500-triangle part.
+COACD_SEARCH = {
+    "preprocess_resolution": 30,
+    "resolution": 1000,
+    "mcts_nodes": 10,
+    "mcts_iterations": 60,
+    "mcts_max_depth": 2,
+}
+
+#: Largest mesh accepted (triangles): decomposition time grows with the size, and a
+#: grasp only needs the part's shape to a millimetre or so.
+MAX_FACES = 100_000
 
 #: Volumes below this (m^3, a 1 mm cube) mean "no solid here".
 MIN_VOLUME = 1e-9
@@ -149,20 +176,32 @@ class MeshObject:
             raise ParameterError("mesh", label, "vertices (n, 3) and triangles (f, 3)")
         if not np.all(np.isfinite(v)):
             raise ParameterError("mesh", label, "finite vertex coordinates")
+        if len(f) > MAX_FACES:
+            raise ParameterError(
+                "mesh", label, f"at most {MAX_FACES} triangles, got {len(f)} (simplify it first)"
+            )
+        # process=True merges duplicate vertices (an STL repeats every corner).
         mesh = trimesh.Trimesh(vertices=v, faces=f, process=True)
-        if not mesh.is_watertight:
-            raise ParameterError("mesh", label, "a closed (watertight) surface")
-        # Inward-facing triangles give a negative volume: make the winding consistent and
-        # outward, which is what the mass properties and the decomposition assume.
-        mesh.fix_normals()
-        if mesh.volume < 0:
-            mesh.invert()
-        if not mesh.volume > MIN_VOLUME:
-            raise ParameterError("mesh", label, f"a solid with volume > {MIN_VOLUME:g} m^3")
-        mesh.apply_translation(-mesh.center_mass)
-        mesh.density = density
-        inertia = np.array(mesh.moment_inertia, dtype=np.float64)
-        parts = _convex_parts(mesh, threshold=threshold, seed=seed)
+        closed = mesh.is_watertight or _repair(mesh, label)
+        if closed:
+            # Inward-facing triangles give a negative volume: make the winding
+            # consistent and outward, which the mass properties and CoACD assume.
+            mesh.fix_normals()
+            if mesh.volume < 0:
+                mesh.invert()
+            if not mesh.volume > MIN_VOLUME:
+                raise ParameterError("mesh", label, f"a solid with volume > {MIN_VOLUME:g} m^3")
+            mesh.apply_translation(-mesh.center_mass)
+            mesh.density = density
+            volume, inertia = float(mesh.volume), np.array(mesh.moment_inertia, dtype=np.float64)
+            parts = _convex_parts(mesh, threshold=threshold, seed=seed, label=label)
+        else:
+            parts = _convex_parts(mesh, threshold=threshold, seed=seed, label=label, force=True)
+            volume, com, inertia = _union_mass(parts, density)
+            if not volume > MIN_VOLUME:
+                raise ParameterError("mesh", label, f"a solid with volume > {MIN_VOLUME:g} m^3")
+            mesh.apply_translation(-com)
+            parts = tuple(_readonly(p - com) for p in parts)
         return cls(
             path=path,
             vertices=_readonly(np.array(mesh.vertices, dtype=np.float64)),
@@ -172,7 +211,7 @@ class MeshObject:
             scale=float(scale),
             threshold=float(threshold),
             seed=int(seed),
-            _volume=float(mesh.volume),
+            _volume=volume,
             _inertia=_readonly(inertia),
         )
 
@@ -272,29 +311,100 @@ class MeshObject:
         return hash((self.path, self.density, self.scale, self.vertices.shape))
 
 
-def _convex_parts(mesh: Any, *, threshold: float, seed: int) -> tuple[FloatArray, ...]:
-    """Vertices of convex pieces covering ``mesh``: its hull if convex, else CoACD's."""
-    hull = mesh.convex_hull
-    if hull.volume <= mesh.volume * (1.0 + CONVEX_RTOL):
-        return (_readonly(np.array(hull.vertices, dtype=np.float64)),)
+def _repair(mesh: Any, label: str) -> bool:
+    """Close an open surface in place (drop degenerate and repeated triangles, fill
+    holes, orient the triangles); True if it is now watertight. Warns either way."""
+    import trimesh
+
+    before = len(mesh.faces)
+    mesh.update_faces(mesh.nondegenerate_faces())
+    mesh.update_faces(mesh.unique_faces())
+    mesh.remove_unreferenced_vertices()
+    mesh.merge_vertices()
+    trimesh.repair.fix_winding(mesh)  # type: ignore[no-untyped-call]
+    trimesh.repair.fill_holes(mesh)
+    if mesh.is_watertight:
+        warnings.warn(
+            f"mesh={label!r} was not closed: repaired (holes filled, {before} -> "
+            f"{len(mesh.faces)} triangles)",
+            SimpleHandsWarning,
+            stacklevel=4,
+        )
+        return True
+    warnings.warn(
+        f"mesh={label!r} is not closed and could not be repaired: its solid is taken "
+        "as the union of its convex decomposition",
+        SimpleHandsWarning,
+        stacklevel=4,
+    )
+    return False
+
+
+def _convex_parts(
+    mesh: Any, *, threshold: float, seed: int, label: str, force: bool = False
+) -> tuple[FloatArray, ...]:
+    """Vertices of convex pieces covering ``mesh``: its hull if convex, else CoACD's
+    (from the on-disk cache when this mesh was decomposed with these settings)."""
+    if not force:
+        hull = mesh.convex_hull
+        if hull.volume <= mesh.volume * (1.0 + CONVEX_RTOL):
+            return (_readonly(np.array(hull.vertices, dtype=np.float64)),)
     import coacd
 
+    settings = {"threshold": float(threshold), "max_convex_hull": COACD_MAX_PARTS}
+    settings |= {"seed": int(seed), **COACD_SEARCH}
+    vertices = np.asarray(mesh.vertices, dtype=np.float64)
+    faces = np.asarray(mesh.faces, dtype=np.int64)
+    key = parts_key(vertices, faces, settings)
+    cached = load_parts(key, COACD_MAX_PARTS)
+    if cached is not None:
+        return tuple(_readonly(p) for p in cached)
     # CoACD logs every step at "info"; only real problems should reach the user.
     coacd.set_log_level("error")
-    result = coacd.run_coacd(
-        coacd.Mesh(np.asarray(mesh.vertices), np.asarray(mesh.faces)),
-        threshold=threshold,
-        max_convex_hull=COACD_MAX_PARTS,
-        seed=seed,
+    print(
+        f"decomposing mesh={label!r} ({len(faces)} triangles) into convex parts "
+        "(once: the parts are cached) ...",
+        file=sys.stderr,
+        flush=True,
     )
+    t0 = time.perf_counter()
+    result = coacd.run_coacd(coacd.Mesh(vertices, faces), **settings)
     parts = []
     for verts, _faces in result:
         v = np.array(verts, dtype=np.float64)
         if v.shape[0] >= 4 and _hull_volume(v) > MIN_VOLUME * 1e-3:
             parts.append(_readonly(v))
     if not parts:
-        raise ParameterError("mesh", "the decomposition", "at least one convex piece")
+        raise ParameterError("mesh", label, "a shape CoACD splits into convex pieces")
+    print(
+        f"  {len(parts)} convex parts in {time.perf_counter() - t0:.1f} s",
+        file=sys.stderr,
+        flush=True,
+    )
+    save_parts(key, tuple(parts))
     return tuple(parts)
+
+
+def _union_mass(parts: tuple[FloatArray, ...], density: float) -> tuple[float, Any, FloatArray]:
+    """Volume (m^3), centre of mass (3,) and inertia about it (3, 3) of the convex
+    pieces taken as one solid (their overlaps, small for CoACD's, counted twice)."""
+    import trimesh
+
+    hulls = [trimesh.Trimesh(vertices=p).convex_hull for p in parts]
+    vols = np.array([h.volume for h in hulls])
+    volume = float(vols.sum())
+    com = np.sum([v * h.center_mass for v, h in zip(vols, hulls, strict=True)], axis=0) / volume
+    inertia = np.zeros((3, 3))
+    for h in hulls:
+        h.density = density
+        inertia += np.asarray(h.moment_inertia_frame(_translation(com)), dtype=np.float64)
+    return volume, com, inertia
+
+
+def _translation(t: Any) -> FloatArray:
+    m = np.eye(4)
+    m[:3, 3] = t
+    return m
 
 
 def _hull_volume(v: FloatArray) -> float:

@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from simplehands.errors import ParameterError, check_positive
+from simplehands.geometry.materials import PLASTIC_DENSITY as PLASTIC_DENSITY
 from simplehands.geometry.polygon import ConvexPolygon
 from simplehands.geometry.shapes import Shape
 from simplehands.geometry.symmetry import SymmetryGroup, box_symmetry, prism_symmetry
@@ -27,9 +28,6 @@ FloatArray = NDArray[np.float64]
 #: A polygon centroid within this (relative to the polygon size) counts as at the origin.
 CENTROID_ATOL = 1e-12
 
-#: Default density, kg/m^3: an injection-moulded plastic part (ABS ~1050, nylon ~1150,
-#: PLA ~1250), the kind of small industrial part a bin-picking hand handles.
-PLASTIC_DENSITY = 1100.0
 
 #: Side ratios of the paper's triangle (Fig. 9), used to recognise the 3-4-5 prism.
 RATIO_345 = (3.0, 4.0, 5.0)
