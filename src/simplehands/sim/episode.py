@@ -330,20 +330,24 @@ def _settle(runner: Runner, ep: EpisodeSpec, start: float) -> bool:
     det = SettleDetector(ep.settle, start)
     h = ph.n_hand_angles
     x0, t0 = ph.settle_sample(), ph.time
+    chunk_time, joint_still = runner.chunk_time, ep.settle.joint_speed
 
     def done() -> bool:
         nonlocal x0, t0
-        if ph.time + runner.chunk_time < start:
+        t = ph.time
+        if t + chunk_time < start:
             return False  # still ramping: no need to sample yet
         x1 = ph.settle_sample()
-        dt = max(ph.time - t0, 1e-12)
+        dt = max(t - t0, 1e-12)
         step = x1 - x0
-        x0, t0 = x1, ph.time
+        x0, t0 = x1, t
         joint = float(np.abs(step[:h]).max(initial=0.0)) / dt
+        if joint > joint_still:
+            return det.update(t, joint, math.inf)  # moving: the objects cannot matter
         # NaN marks an object not touching the hand at either sample: not counted.
         s3 = np.fmax(step[h:] * step[h:], 0.0).reshape(-1, 3)  # fmax(NaN, 0) = 0
         linear = math.sqrt(float(s3.sum(axis=1).max())) / dt
-        return det.update(ph.time, joint, linear)
+        return det.update(t, joint, linear)
 
     return runner.run_until(done, start - ph.time + ep.settle.timeout)
 

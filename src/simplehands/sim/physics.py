@@ -387,10 +387,14 @@ class Physics:
 
     def divergence(self) -> str:
         """Why the state is broken ('' if it is not): a MuJoCo warning or NaN."""
-        # Cheap tests first: this runs once per control chunk. Any warning at all is
-        # rare, so one ``any`` over the live counters decides almost every call.
+        # This runs once per control chunk. MuJoCo checks qpos, qvel and qacc itself
+        # at every step (NaN, inf or beyond 1e10 raise BADQPOS/BADQVEL/BADQACC), so
+        # the warning counters cover a non-finite state; one ``any`` over them decides
+        # almost every call.
         warn = self._warn
-        if warn.any() and (warn > 0)[self._bad_mask].any():
+        if not warn.any():
+            return ""
+        if (warn > 0)[self._bad_mask].any():
             bad = [w for w in _BAD_WARNINGS if warn[int(w)] > 0]
             return f"MuJoCo warning {bad[0].name}"
         if not math.isfinite(float(self._qvel.sum()) + float(self._qpos.sum())):
