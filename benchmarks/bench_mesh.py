@@ -87,12 +87,62 @@ def quality(mesh: Any, parts: list[np.ndarray], n: int = 20_000) -> dict[str, fl
     }
 
 
+GRASP = """
+import sys, time
+t0 = time.perf_counter()
+import numpy as np
+from simplehands.geometry import make_object
+from simplehands.hands import SimpleHandSpec
+from simplehands.sim import SceneSpec, run_grasp
+obj = make_object("mesh:" + sys.argv[1])
+out = run_grasp(SimpleHandSpec(), SceneSpec(kind="table", objects=((obj, 1),)),
+                rng=np.random.default_rng(0))
+print(time.perf_counter() - t0, len(obj.parts), out.status)
+"""
+
+
+def grasp_times(mesh: Any) -> dict[str, Any]:
+    """Wall time of one blind grasp of the part in a fresh process (load, decompose,
+    compile, simulate): with an empty decomposition cache, then with it filled."""
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        stl = Path(tmp) / "blob.stl"
+        mesh.export(stl)
+        env = dict(os.environ, SIMPLEHANDS_CACHE_DIR=str(Path(tmp) / "cache"))
+        runs = {}
+        for name in ("cold", "cached"):
+            t0, c0 = time.perf_counter(), os.times()
+            res = subprocess.run(
+                [sys.executable, "-c", GRASP, str(stl)],
+                env=env,
+                capture_output=True,
+                text=True,
+                check=True,
+            )
+            c1 = os.times()
+            seconds, parts, status = res.stdout.split()
+            runs[name] = {
+                "wall_s": time.perf_counter() - t0,
+                "in_process_s": float(seconds),
+                "cpu_s": (c1.children_user - c0.children_user)
+                + (c1.children_system - c0.children_system),
+                "parts": int(parts),
+                "status": status,
+            }
+        return runs
+
+
 def main(argv: list[str] | None = None) -> None:
     import coacd
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", required=True)
     ap.add_argument("--settings", default=",".join(SETTINGS))
+    ap.add_argument("--grasp", action="store_true", help="also time one grasp, cold and cached")
     args = ap.parse_args(argv)
     coacd.set_log_level("error")
     mesh = blob()
@@ -118,6 +168,11 @@ def main(argv: list[str] | None = None) -> None:
             "machine": {"platform": platform.platform(), "load_before": os.getloadavg()},
             "results": rows,
         }
+        with open(args.out, "w", encoding="utf-8") as f:
+            json.dump(doc, f, indent=2)
+    if args.grasp:
+        doc["grasp"] = grasp_times(mesh)
+        print(json.dumps(doc["grasp"]), flush=True)
         with open(args.out, "w", encoding="utf-8") as f:
             json.dump(doc, f, indent=2)
 
