@@ -32,7 +32,17 @@ HERE = Path(__file__).resolve().parent
 SRC = HERE.parent / "src"
 
 
-def first_grasp_seconds(src: Path, workers: int | None, timeout: float = 120.0) -> float:
+def _cpu_seconds(pid: int) -> float:
+    """User + system CPU of process ``pid`` so far (Linux ``/proc``), s."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def first_grasp_seconds(
+    src: Path, workers: int | None, timeout: float = 120.0
+) -> tuple[float, float]:
+    """Wall seconds from launch to the first grasp, and the CPU seconds the build's
+    main process had used by then (Dask's or the pool's workers not counted)."""
     with tempfile.TemporaryDirectory() as tmp:
         marker = Path(tmp) / "first"
         env = dict(os.environ)
@@ -73,8 +83,9 @@ def first_grasp_seconds(src: Path, workers: int | None, timeout: float = 120.0) 
                 if time.time() - t0 > timeout:
                     raise RuntimeError("no grasp within the timeout")
                 time.sleep(0.005)
+            cpu = _cpu_seconds(proc.pid)
             time.sleep(0.01)  # the marker's text is written just after it is created
-            return float(marker.read_text()) - t0
+            return float(marker.read_text()) - t0, cpu
         finally:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
@@ -87,9 +98,12 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--out", required=True)
     args = ap.parse_args(argv)
     times: dict[str, list[float]] = {"this code": [], "baseline": []}
+    cpus: dict[str, list[float]] = {"this code": [], "baseline": []}
     for _ in range(args.repeats):  # interleaved, so that load hits both alike
-        times["this code"].append(first_grasp_seconds(SRC, None))
-        times["baseline"].append(first_grasp_seconds(args.baseline, None))
+        for name, src in (("this code", SRC), ("baseline", args.baseline)):
+            wall, cpu = first_grasp_seconds(src, None)
+            times[name].append(wall)
+            cpus[name].append(cpu)
     doc: dict[str, Any] = {
         "benchmark": "bench_startup",
         "command": "table build --scene bin --objects cylinder:10 --design bin --shake "
@@ -100,11 +114,15 @@ def main(argv: list[str] | None = None) -> None:
             "load_before": os.getloadavg(),
         },
         "seconds_to_first_grasp": times,
+        "main_process_cpu_seconds_by_then": cpus,
         "median": {k: statistics.median(v) for k, v in times.items()},
     }
     Path(args.out).write_text(json.dumps(doc, indent=2), encoding="utf-8")
     for k, v in doc["median"].items():
-        print(f"{k}: {v:.2f} s to the first grasp (median of {args.repeats})")
+        print(
+            f"{k}: {v:.2f} s to the first grasp (median of {args.repeats}), "
+            f"{statistics.median(cpus[k]):.2f} CPU-s in the main process"
+        )
 
 
 if __name__ == "__main__":
