@@ -22,7 +22,7 @@ from simplehands.cli.output import emit, json_option
     "--workers",
     type=int,
     default=None,
-    help="Local Dask worker processes [default: CPU count]; 0 = in process.",
+    help="Local worker processes [default: CPU count]; 0 = in process.",
 )
 @click.option("--scheduler", default=None, help="Address of an existing Dask scheduler.")
 @click.option("--resume", is_flag=True, help="Keep complete parts, build the missing ones.")

@@ -25,16 +25,16 @@ import math
 import os
 import sys
 import time
-import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from simplehands.errors import ParameterError, SimpleHandsWarning, check_positive
+from simplehands.errors import ParameterError, check_positive
 from simplehands.geometry.materials import PLASTIC_DENSITY
 from simplehands.geometry.mesh_cache import load_parts, parts_key, save_parts
+from simplehands.geometry.mesh_repair import repair_surface, union_mass
 from simplehands.geometry.shapes import Shape
 from simplehands.geometry.symmetry import SymmetryGroup
 
@@ -182,7 +182,7 @@ class MeshObject:
             )
         # process=True merges duplicate vertices (an STL repeats every corner).
         mesh = trimesh.Trimesh(vertices=v, faces=f, process=True)
-        closed = mesh.is_watertight or _repair(mesh, label)
+        closed = mesh.is_watertight or repair_surface(mesh, label)
         if closed:
             # Inward-facing triangles give a negative volume: make the winding
             # consistent and outward, which the mass properties and CoACD assume.
@@ -197,7 +197,7 @@ class MeshObject:
             parts = _convex_parts(mesh, threshold=threshold, seed=seed, label=label)
         else:
             parts = _convex_parts(mesh, threshold=threshold, seed=seed, label=label, force=True)
-            volume, com, inertia = _union_mass(parts, density)
+            volume, com, inertia = union_mass(parts, density)
             if not volume > MIN_VOLUME:
                 raise ParameterError("mesh", label, f"a solid with volume > {MIN_VOLUME:g} m^3")
             mesh.apply_translation(-com)
@@ -311,35 +311,6 @@ class MeshObject:
         return hash((self.path, self.density, self.scale, self.vertices.shape))
 
 
-def _repair(mesh: Any, label: str) -> bool:
-    """Close an open surface in place (drop degenerate and repeated triangles, fill
-    holes, orient the triangles); True if it is now watertight. Warns either way."""
-    import trimesh
-
-    before = len(mesh.faces)
-    mesh.update_faces(mesh.nondegenerate_faces())
-    mesh.update_faces(mesh.unique_faces())
-    mesh.remove_unreferenced_vertices()
-    mesh.merge_vertices()
-    trimesh.repair.fix_winding(mesh)  # type: ignore[no-untyped-call]
-    trimesh.repair.fill_holes(mesh)
-    if mesh.is_watertight:
-        warnings.warn(
-            f"mesh={label!r} was not closed: repaired (holes filled, {before} -> "
-            f"{len(mesh.faces)} triangles)",
-            SimpleHandsWarning,
-            stacklevel=4,
-        )
-        return True
-    warnings.warn(
-        f"mesh={label!r} is not closed and could not be repaired: its solid is taken "
-        "as the union of its convex decomposition",
-        SimpleHandsWarning,
-        stacklevel=4,
-    )
-    return False
-
-
 def _convex_parts(
     mesh: Any, *, threshold: float, seed: int, label: str, force: bool = False
 ) -> tuple[FloatArray, ...]:
@@ -383,28 +354,6 @@ def _convex_parts(
     )
     save_parts(key, tuple(parts))
     return tuple(parts)
-
-
-def _union_mass(parts: tuple[FloatArray, ...], density: float) -> tuple[float, Any, FloatArray]:
-    """Volume (m^3), centre of mass (3,) and inertia about it (3, 3) of the convex
-    pieces taken as one solid (their overlaps, small for CoACD's, counted twice)."""
-    import trimesh
-
-    hulls = [trimesh.Trimesh(vertices=p).convex_hull for p in parts]
-    vols = np.array([h.volume for h in hulls])
-    volume = float(vols.sum())
-    com = np.sum([v * h.center_mass for v, h in zip(vols, hulls, strict=True)], axis=0) / volume
-    inertia = np.zeros((3, 3))
-    for h in hulls:
-        h.density = density
-        inertia += np.asarray(h.moment_inertia_frame(_translation(com)), dtype=np.float64)
-    return volume, com, inertia
-
-
-def _translation(t: Any) -> FloatArray:
-    m = np.eye(4)
-    m[:3, 3] = t
-    return m
 
 
 def _hull_volume(v: FloatArray) -> float:
