@@ -182,6 +182,10 @@ class MeshObject:
             )
         # process=True merges duplicate vertices (an STL repeats every corner).
         mesh = trimesh.Trimesh(vertices=v, faces=f, process=True)
+        # A flat or stick-like surface bounds no solid, closed or not: refused before
+        # any repair is tried.
+        if not _hull_volume(np.asarray(mesh.vertices, dtype=np.float64)) > MIN_VOLUME:
+            raise ParameterError("mesh", label, f"a solid with volume > {MIN_VOLUME:g} m^3")
         closed = mesh.is_watertight or repair_surface(mesh, label)
         if closed:
             # Inward-facing triangles give a negative volume: make the winding
