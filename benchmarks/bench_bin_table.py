@@ -62,7 +62,7 @@ def run(strategy: str, samples: int, seed: int) -> dict[str, Any]:
     }
     spec = binpick_tables.table_spec(strategy, **kwargs)
     fn = getattr(binpick_tables, binpick_tables.GENERATOR_OF[strategy])
-    cpu, steps, held, status = [], [], [], []
+    cpu, steps, held, status, bins = [], [], [], [], []
     for i in range(samples):
         t0 = time.process_time()
         row = fn(spec, i, rng=sample_rng(spec.seed, i))
@@ -70,6 +70,7 @@ def run(strategy: str, samples: int, seed: int) -> dict[str, Any]:
         steps.append(row["steps"])
         held.append(row["n_held"])
         status.append(row["status"])
+        bins.append(row["bin_seed"])
     h = np.minimum(np.array(held), 2)
     counts = {str(k): int(np.sum(h == k)) for k in range(3)}
     return {
@@ -84,6 +85,7 @@ def run(strategy: str, samples: int, seed: int) -> dict[str, Any]:
             name: wilson(counts[k], samples) for name, k in (("0", "0"), ("1", "1"), ("2+", "2"))
         },
         "status_counts": {s: status.count(s) for s in sorted(set(status))},
+        "rows": {"bin_seed": bins, "n_held": held, "status": status},
     }
 
 
