@@ -7,8 +7,9 @@ trajectory: the outcome is checked to be identical), and replays the recorded ch
 with bare ``mujoco.mj_step`` (state set before each chunk, so the engine does exactly
 the same work with no Python in between but a loop). The ratio of the episode's time
 to the replay's is the loop's overhead: settle detection, divergence checks and phase
-logic. Timed runs of a seed are adjacent, so load from other processes hits both
-alike; the JSON gives the ratio of the summed times and the median of per-seed ratios.
+logic. Times are CPU times (``time.process_time``: on a shared machine the time a
+process waits for a core is not counted) and the runs of a seed are adjacent, so
+load from other processes hits both alike; the JSON gives the ratio of the summed times and the median of per-seed ratios.
 """
 
 from __future__ import annotations
@@ -32,11 +33,11 @@ from simplehands.sim import SceneSpec, physics_for, run_grasp
 def replay(hand: SimpleHandSpec, scene: SceneSpec, trace: list[Any], chunk: int) -> float:
     model, data = physics_for(hand, scene)._handles()
     spec = mujoco.mjtState.mjSTATE_INTEGRATION
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for state in trace:
         mujoco.mj_setState(model, data, state, spec)
         mujoco.mj_step(model, data, nstep=chunk)
-    return time.perf_counter() - t0
+    return time.process_time() - t0
 
 
 def measure(hand: SimpleHandSpec, scene: SceneSpec, seeds: int) -> dict[str, Any]:
@@ -45,9 +46,9 @@ def measure(hand: SimpleHandSpec, scene: SceneSpec, seeds: int) -> dict[str, Any
     for seed in range(seeds):
         trace: list[Any] = []
         ref = run_grasp(hand, scene, rng=np.random.default_rng(seed), trace=trace)
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         out = run_grasp(hand, scene, rng=np.random.default_rng(seed))
-        loops.append(time.perf_counter() - t0)
+        loops.append(time.process_time() - t0)
         if not out.same_physics(ref):
             raise RuntimeError("the timed episode differs from the traced one")
         bares.append(replay(hand, scene, trace, 20))

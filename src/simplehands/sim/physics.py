@@ -347,7 +347,7 @@ class Physics:
     def hand_in_contact(self) -> bool:
         """Any hand geom touches anything (objects, table, bin)."""
         d = self._d
-        return bool(d.ncon) and bool(self._is_hand_geom[d.contact.geom[: d.ncon]].any())
+        return bool(d.ncon) and bool(np.count_nonzero(self._is_hand_geom[d.contact.geom[: d.ncon]]))
 
     def settle_sample(self) -> NDArray[np.float64]:
         """Coordinates the settle detector differentiates over a chunk.
@@ -392,7 +392,7 @@ class Physics:
         # the warning counters cover a non-finite state; one ``any`` over them decides
         # almost every call.
         warn = self._warn
-        if not warn.any():
+        if not np.count_nonzero(warn):  # a C call: cheaper than a ufunc reduction
             return ""
         if (warn > 0)[self._bad_mask].any():
             bad = [w for w in _BAD_WARNINGS if warn[int(w)] > 0]
@@ -405,6 +405,12 @@ class Physics:
         """Deepest interpenetration of any contact now (m; 0 without contacts)."""
         d = self._d
         return max(-float(d.contact.dist[: d.ncon].min()), 0.0) if d.ncon else 0.0
+
+    def penetrates(self, tol: float) -> bool:
+        """Whether any contact interpenetrates deeper than ``tol`` (m) now: the
+        per-chunk test, without a reduction (:meth:`penetration` gives the depth)."""
+        d = self._d
+        return bool(d.ncon) and bool(np.count_nonzero(d.contact.dist[: d.ncon] < -tol))
 
     def any_warning(self) -> bool:
         """True if MuJoCo has raised any warning since the reset."""

@@ -68,9 +68,9 @@ class Runner:
             raise Diverged(why)
         # Interpenetration must persist over two chunks: a convex-convex contact
         # (cylinder on cylinder) can report one deep sample that the next step resolves.
-        depth = self.physics.penetration()
-        self._deep = self._deep + 1 if depth > self.penetration_tol else 0
+        self._deep = self._deep + 1 if self.physics.penetrates(self.penetration_tol) else 0
         if self._deep >= PERSIST_CHUNKS:
+            depth = self.physics.penetration()
             raise Diverged(f"interpenetration {depth:.4f} m > {self.penetration_tol:g} m")
         if self.recorder is not None:
             self.recorder(self.physics)
