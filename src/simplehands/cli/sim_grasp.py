@@ -61,6 +61,12 @@ def _object_options(f: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--length", type=float, default=None, help="Object length, m."),
         click.option("--density", type=float, default=None, help="Object density, kg/m^3."),
         click.option(
+            "--scale",
+            type=float,
+            default=None,
+            help="Scale of a mesh file's coordinates to m (0.001 for a file in mm).",
+        ),
+        click.option(
             "--offset-xy",
             type=(float, float),
             default=(0.0, 0.0),
@@ -110,7 +116,8 @@ def _hand(kw: dict[str, Any]) -> Any:
 def _single_object(kw: dict[str, Any]) -> Any:
     from simplehands.geometry import make_object
 
-    overrides = {k: kw[k] for k in ("radius", "length", "density") if kw[k] is not None}
+    names = ("radius", "length", "density", "scale")
+    overrides = {k: kw[k] for k in names if kw.get(k) is not None}
     return make_object(kw["object_name"], **overrides)
 
 
