@@ -9,7 +9,8 @@ the same work with no Python in between but a loop). The ratio of the episode's 
 to the replay's is the loop's overhead: settle detection, divergence checks and phase
 logic. Times are CPU times (``time.process_time``: on a shared machine the time a
 process waits for a core is not counted) and the runs of a seed are adjacent, so
-load from other processes hits both alike; the JSON gives the ratio of the summed times and the median of per-seed ratios.
+load from other processes hits both alike; the JSON gives the ratio of the summed
+times and the median of per-seed ratios.
 """
 
 from __future__ import annotations
