@@ -27,6 +27,7 @@ import os
 import platform
 import sys
 import time
+from pathlib import Path
 from typing import Any
 
 import mujoco
@@ -95,8 +96,11 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--strategies", default="shake+sweep,plain,shake,sweep")
     ap.add_argument("--label", default="this code")
-    ap.add_argument("--out", required=True)
+    ap.add_argument(
+        "--out", default=str(Path(__file__).resolve().parent / "results" / "bench_bin_table.json")
+    )
     args = ap.parse_args(argv)
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     results: list[dict[str, Any]] = []
     for strategy in args.strategies.split(","):

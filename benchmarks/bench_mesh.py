@@ -21,6 +21,7 @@ import json
 import os
 import platform
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -107,7 +108,6 @@ def grasp_times(mesh: Any) -> dict[str, Any]:
     import subprocess
     import sys
     import tempfile
-    from pathlib import Path
 
     with tempfile.TemporaryDirectory() as tmp:
         stl = Path(tmp) / "blob.stl"
@@ -140,10 +140,13 @@ def main(argv: list[str] | None = None) -> None:
     import coacd
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", required=True)
+    ap.add_argument(
+        "--out", default=str(Path(__file__).resolve().parent / "results" / "bench_mesh.json")
+    )
     ap.add_argument("--settings", default=",".join(SETTINGS))
     ap.add_argument("--grasp", action="store_true", help="also time one grasp, cold and cached")
     args = ap.parse_args(argv)
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     coacd.set_log_level("error")
     mesh = blob()
     rows = []

@@ -21,6 +21,7 @@ import os
 import platform
 import statistics
 import time
+from pathlib import Path
 from typing import Any
 
 import mujoco
@@ -65,10 +66,13 @@ def measure(hand: SimpleHandSpec, scene: SceneSpec, seeds: int) -> dict[str, Any
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", required=True)
+    ap.add_argument(
+        "--out", default=str(Path(__file__).resolve().parent / "results" / "bench_overhead.json")
+    )
     ap.add_argument("--label", default="this code")
     ap.add_argument("--seeds", type=int, default=20)
     args = ap.parse_args(argv)
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     hand = SimpleHandSpec()
     sphere = SceneSpec(kind="table", objects=((make_object("sphere"), 1),))
     bin10 = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:10"))

@@ -15,6 +15,7 @@ import json
 import os
 import platform
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -31,8 +32,11 @@ PHASES = ("drop", "shake", "sweep", "reach", "close", "withdraw")
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--grasps", type=int, default=8)
-    ap.add_argument("--out", required=True)
+    ap.add_argument(
+        "--out", default=str(Path(__file__).resolve().parent / "results" / "bench_phases.json")
+    )
     args = ap.parse_args(argv)
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     hand, ep = bin_hand(), bin_episode()
     scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:10"), friction=BIN_FRICTION)
     speed, offset = ep.reach_speed, ep.sweep_grasp_offset

@@ -51,8 +51,11 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=1000)
     ap.add_argument("--repeats", type=int, default=1)
-    ap.add_argument("--out", required=True)
+    ap.add_argument(
+        "--out", default=str(Path(__file__).resolve().parent / "results" / "bench_scaling.json")
+    )
     args = ap.parse_args(argv)
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     runs = []
     for _ in range(args.repeats):
         for w in (1, 2):

@@ -93,14 +93,19 @@ def first_grasp_seconds(
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--baseline", type=Path, required=True, help="baseline's src folder")
+    ap.add_argument("--baseline", type=Path, default=None, help="baseline's src folder")
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--out", required=True)
+    ap.add_argument(
+        "--out", default=str(Path(__file__).resolve().parent / "results" / "bench_startup.json")
+    )
     args = ap.parse_args(argv)
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     times: dict[str, list[float]] = {"this code": [], "baseline": []}
     cpus: dict[str, list[float]] = {"this code": [], "baseline": []}
     for _ in range(args.repeats):  # interleaved, so that load hits both alike
         for name, src in (("this code", SRC), ("baseline", args.baseline)):
+            if src is None:
+                continue
             wall, cpu = first_grasp_seconds(src, None)
             times[name].append(wall)
             cpus[name].append(cpu)
@@ -115,10 +120,10 @@ def main(argv: list[str] | None = None) -> None:
         },
         "seconds_to_first_grasp": times,
         "main_process_cpu_seconds_by_then": cpus,
-        "median": {k: statistics.median(v) for k, v in times.items()},
+        "median": {k: statistics.median(v) for k, v in times.items() if v},
     }
     Path(args.out).write_text(json.dumps(doc, indent=2), encoding="utf-8")
-    for k, v in doc["median"].items():
+    for k, v in doc["median"].items():  # the baseline only when given
         print(
             f"{k}: {v:.2f} s to the first grasp (median of {args.repeats}), "
             f"{statistics.median(cpus[k]):.2f} CPU-s in the main process"
