@@ -30,9 +30,10 @@ def _spec(chunk_size: int) -> TableSpec:
     )
 
 
-def test_rows_share_their_bin_and_do_not_depend_on_the_chunking(tmp_path: Path) -> None:
+def test_rows_share_their_bin_and_do_not_depend_on_chunks_or_workers(tmp_path: Path) -> None:
     whole, _ = load(build_table(_spec(4), tmp_path / "a", workers=0, progress=False).out_dir)
-    split, _ = load(build_table(_spec(1), tmp_path / "b", workers=0, progress=False).out_dir)
+    # One row a chunk on two worker processes: each settles its own copy of a bin.
+    split, _ = load(build_table(_spec(1), tmp_path / "b", workers=2, progress=False).out_dir)
     cols = [c for c in NONDETERMINISTIC if c in whole.column_names]
     a = whole.drop_columns(cols).sort_by("sample_id").to_pylist()
     b = split.drop_columns(cols).sort_by("sample_id").to_pylist()
