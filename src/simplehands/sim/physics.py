@@ -109,6 +109,18 @@ class Physics:
         bin_id = name2id(mujoco.mjtObj.mjOBJ_BODY, "bin")
         self._bin_mocap = int(m.body_mocapid[bin_id]) if bin_id >= 0 else -1
         self._removed = np.zeros(len(self._obj_body), bool)
+        # Live views into MjData's buffers (they never move for the life of ``_d``) and
+        # preallocated outputs: the per-chunk checks read them with no allocation
+        # beyond what numpy's reductions need (the lean loop of issue 14).
+        d = self._d
+        self._warn = d.warning.number
+        self._bad_mask = np.zeros(len(self._warn), bool)
+        self._bad_mask[self._bad_warnings] = True
+        self._qpos, self._qvel, self._xpos = d.qpos, d.qvel, d.xpos
+        n_h, n_o = len(self._hand_rot_qpos), len(self._obj_body)
+        self._sample = np.empty(n_h + 3 + 3 * n_o)
+        self._sample_obj = self._sample[n_h + 3 :].reshape(n_o, 3)
+        self._flags = np.zeros((n_o + 1, 3), bool)
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -297,9 +309,10 @@ class Physics:
         geom = d.contact.geom[: d.ncon]
         obj = self._geom_obj[geom]  # (k, 2) object index or n
         other = self._geom_kind[geom[:, ::-1]]  # (k, 2) what the other geom is
-        flags = np.zeros((n + 1, 3), bool)
+        flags = self._flags
+        flags[:] = False
         flags[obj, other] = True
-        return flags[:n, 1], flags[:n, 2]
+        return flags[:n, 1].copy(), flags[:n, 2].copy()
 
     def actuator_angle(self) -> float:
         """The actuator coordinate (the motor shaft), rad; NaN for ``three-spring``."""
@@ -334,7 +347,7 @@ class Physics:
     def hand_in_contact(self) -> bool:
         """Any hand geom touches anything (objects, table, bin)."""
         d = self._d
-        return bool(d.ncon) and bool(self._is_hand_geom[d.contact.geom[: d.ncon]].any())
+        return bool(d.ncon) and bool(np.count_nonzero(self._is_hand_geom[d.contact.geom[: d.ncon]]))
 
     def settle_sample(self) -> NDArray[np.float64]:
         """Coordinates the settle detector differentiates over a chunk.
@@ -346,11 +359,26 @@ class Physics:
             (m), then every object's position (m) with NaN for objects that do not
             touch the hand, so that they never count as moving.
         """
+        out = self._sample
+        h = len(self._hand_rot_qpos)
+        np.take(self._qpos, self._hand_rot_qpos, out=out[:h])
+        out[h : h + 3] = self._xpos[self._palm]
+        if self.n_objects:
+            np.take(self._xpos, self._obj_body, axis=0, out=self._sample_obj)
+            d = self._d
+            if d.ncon:
+                self._touching_into(self._flags)
+                self._sample_obj[~self._flags[: self.n_objects, 1]] = np.nan
+            else:
+                self._sample_obj[:] = np.nan
+        return out.copy()
+
+    def _touching_into(self, flags: NDArray[np.bool_]) -> None:
+        """Fill ``flags`` (n + 1, 3): [object, kind of the other geom] is in contact."""
         d = self._d
-        touching, _ = self.contacts()
-        pts = d.xpos[self._obj_body]
-        pts[~touching] = np.nan
-        return np.concatenate([d.qpos[self._hand_rot_qpos], d.xpos[self._palm], pts.ravel()])
+        geom = d.contact.geom[: d.ncon]
+        flags[:] = False
+        flags[self._geom_obj[geom], self._geom_kind[geom[:, ::-1]]] = True
 
     @property
     def n_hand_angles(self) -> int:
@@ -359,12 +387,17 @@ class Physics:
 
     def divergence(self) -> str:
         """Why the state is broken ('' if it is not): a MuJoCo warning or NaN."""
-        d = self._d
-        # Cheap tests first: this runs once per control chunk.
-        if d.warning.number[self._bad_warnings].any():
-            bad = [w for w in _BAD_WARNINGS if d.warning.number[int(w)] > 0]
+        # This runs once per control chunk. MuJoCo checks qpos, qvel and qacc itself
+        # at every step (NaN, inf or beyond 1e10 raise BADQPOS/BADQVEL/BADQACC), so
+        # the warning counters cover a non-finite state; one ``any`` over them decides
+        # almost every call.
+        warn = self._warn
+        if not np.count_nonzero(warn):  # a C call: cheaper than a ufunc reduction
+            return ""
+        if (warn > 0)[self._bad_mask].any():
+            bad = [w for w in _BAD_WARNINGS if warn[int(w)] > 0]
             return f"MuJoCo warning {bad[0].name}"
-        if not math.isfinite(d.qvel.sum() + d.qpos.sum()):
+        if not math.isfinite(float(self._qvel.sum()) + float(self._qpos.sum())):
             return "non-finite state"
         return ""
 
@@ -372,6 +405,12 @@ class Physics:
         """Deepest interpenetration of any contact now (m; 0 without contacts)."""
         d = self._d
         return max(-float(d.contact.dist[: d.ncon].min()), 0.0) if d.ncon else 0.0
+
+    def penetrates(self, tol: float) -> bool:
+        """Whether any contact interpenetrates deeper than ``tol`` (m) now: the
+        per-chunk test, without a reduction (:meth:`penetration` gives the depth)."""
+        d = self._d
+        return bool(d.ncon) and bool(np.count_nonzero(d.contact.dist[: d.ncon] < -tol))
 
     def any_warning(self) -> bool:
         """True if MuJoCo has raised any warning since the reset."""
@@ -391,6 +430,18 @@ class Physics:
     def set_state(self, state: NDArray[np.float64]) -> None:
         """Restore a state from :meth:`get_state`."""
         mujoco.mj_setState(self._m, self._d, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+
+    def restore(self, state: NDArray[np.float64]) -> None:
+        """Start over from a state of :meth:`get_state` (a settled-bin snapshot).
+
+        Everything else is reset first (warning counters, removed objects), so that
+        the simulation continues exactly as it did from the moment the state was
+        taken: the integration state holds all that ``mj_step`` reads.
+        """
+        mujoco.mj_resetData(self._m, self._d)
+        self.set_state(state)
+        self._removed[:] = False
+        mujoco.mj_forward(self._m, self._d)
 
     def _handles(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
         """The raw model and data, for :mod:`simplehands.sim.render` only."""

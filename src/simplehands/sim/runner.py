@@ -53,6 +53,10 @@ class Runner:
     def chunk_time(self) -> float:
         return self.chunk_steps * self.physics.timestep
 
+    def reset_checks(self) -> None:
+        """Forget the interpenetration count (a restored state starts afresh)."""
+        self._deep = 0
+
     def chunk(self) -> None:
         """Step one chunk; raise :class:`Diverged` if the state went bad."""
         if self.trace is not None:
@@ -64,9 +68,9 @@ class Runner:
             raise Diverged(why)
         # Interpenetration must persist over two chunks: a convex-convex contact
         # (cylinder on cylinder) can report one deep sample that the next step resolves.
-        depth = self.physics.penetration()
-        self._deep = self._deep + 1 if depth > self.penetration_tol else 0
+        self._deep = self._deep + 1 if self.physics.penetrates(self.penetration_tol) else 0
         if self._deep >= PERSIST_CHUNKS:
+            depth = self.physics.penetration()
             raise Diverged(f"interpenetration {depth:.4f} m > {self.penetration_tol:g} m")
         if self.recorder is not None:
             self.recorder(self.physics)
