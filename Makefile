@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install demo test lint typecheck pytest bench clean
+.PHONY: install demo test lint typecheck pytest docs bench clean
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -21,14 +21,19 @@ demo: install
 lint: install
 	$(BIN)/ruff check src tests benchmarks
 	$(BIN)/ruff format --check src tests benchmarks
+	$(BIN)/lint-imports --no-cache
 
 typecheck: install
 	$(BIN)/mypy
 
 pytest: install
-	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/pytest -q
+	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/pytest -q --durations=25
 
-test: lint typecheck pytest
+# The docs site (mkdocs.yml), built strict: a broken link or reference fails it.
+docs: install
+	$(BIN)/mkdocs build --strict --quiet --site-dir site
+
+test: lint typecheck docs pytest
 
 bench: install
 	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/python benchmarks/run_all.py

@@ -43,10 +43,38 @@ def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
     return Path(path)
 
 
-def save_figure_atomic(fig: object, path: str | os.PathLike[str], **kwargs: object) -> Path:
-    """Save a matplotlib figure to ``path`` atomically (format from the suffix)."""
+#: Figure formats a command writes, chosen by the output file's extension.
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
+#: Raster resolution of every figure written (print quality; vector formats ignore it
+#: except for rasterized artists).
+FIGURE_DPI = 200
+
+
+def check_figure_path(path: str | os.PathLike[str], param: str = "figure") -> Path:
+    """Return ``path`` if its extension is a figure format, else raise naming ``param``.
+
+    Commands call it before they compute, so that a wrong name costs nothing.
+    """
+    from simplehands.errors import ParameterError
+
     final = Path(path)
-    fmt = final.suffix.lstrip(".") or "png"
+    if final.suffix.lower() not in FIGURE_SUFFIXES:
+        raise ParameterError(
+            param, str(final), f"a file name ending in {', '.join(FIGURE_SUFFIXES)}"
+        )
+    return final
+
+
+def save_figure_atomic(
+    fig: object, path: str | os.PathLike[str], *, param: str = "figure", **kwargs: object
+) -> Path:
+    """Save a matplotlib figure to ``path`` atomically, as PNG, PDF or SVG by its suffix.
+
+    Raster output is at least :data:`FIGURE_DPI`; a ``dpi`` below it is raised to it.
+    """
+    final = check_figure_path(path, param)
+    dpi = kwargs.pop("dpi", FIGURE_DPI)
+    kwargs["dpi"] = max(float(dpi), FIGURE_DPI)  # type: ignore[arg-type]
     with atomic_path(final) as tmp:
-        fig.savefig(tmp, format=fmt, **kwargs)  # type: ignore[attr-defined]
+        fig.savefig(tmp, format=final.suffix.lower().lstrip("."), **kwargs)  # type: ignore[attr-defined]
     return final

@@ -53,7 +53,7 @@ def demo(out_dir: Path, workers: int, cache: Path | None, no_binpick: bool, as_j
     if workers < 0:
         raise ParameterError("--workers", workers, "an integer >= 0")
     t0 = time.perf_counter()
-    summary = reproduce_all(out_dir)
+    summary = reproduce_all(out_dir, progress=False if as_json else None)
     text = [_summary_text(summary, out_dir)]
     result: dict[str, object] = {"section2": summary, "section2_seconds": time.perf_counter() - t0}
     if not no_binpick:

@@ -22,7 +22,7 @@ def figures(out_dir: Path, as_json: bool) -> None:
     """Write the paper's Figs. 4-9 and the numbers behind them into OUT."""
     from simplehands.tasks.section2 import reproduce_all
 
-    summary = reproduce_all(out_dir)
+    summary = reproduce_all(out_dir, progress=False if as_json else None)
     emit(summary, as_json, summary=_summary_text(summary, out_dir))
 
 

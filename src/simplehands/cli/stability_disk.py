@@ -85,7 +85,7 @@ def disk(fingers: int, radius: float, stiffness: float, plot: Path | None, as_js
         fig = plot_potential_surface(
             x, y, u, title=f"disk, {n} fingers, a = {radius:g}", zlim=(0.0, top)
         )
-        save_figure_atomic(fig, plot, dpi=110)
+        save_figure_atomic(fig, plot)
         plt.close(fig)
         result["plot"] = str(plot)
     summary = (

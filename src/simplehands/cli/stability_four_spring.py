@@ -106,7 +106,7 @@ def four_spring(
             title=f"sphere r = {radius:g}, palm R = {palm_radius:.4g}, k_f = {finger_k:g}, "
             f"k_m = {motor_k:g}",
         )
-        save_figure_atomic(fig, plot, dpi=110)
+        save_figure_atomic(fig, plot)
         plt.close(fig)
         result["plot"] = str(plot)
     lam = c.eigenvalues

@@ -120,7 +120,7 @@ def prism(
 
         up = [m for m in search.minima if m.face == "up"]
         fig, well, _ = level_surface_figure(grasp, up)
-        save_figure_atomic(fig, plot_path, dpi=130)
+        save_figure_atomic(fig, plot_path)
         plt.close(fig)
         result["plot"] = str(plot_path)
         result["well"] = well
@@ -209,7 +209,7 @@ def nonisolated(
         from simplehands.plots.prism import plot_traced_path
 
         fig = plot_traced_path(sp.grasp, path)
-        save_figure_atomic(fig, plot_path, dpi=130)
+        save_figure_atomic(fig, plot_path)
         plt.close(fig)
         result["plot"] = str(plot_path)
     lines = [

@@ -106,7 +106,7 @@ def _save(fig: Any, path: Path) -> None:
 
     from simplehands._atomic import save_figure_atomic
 
-    save_figure_atomic(fig, path, dpi=110)
+    save_figure_atomic(fig, path)
     plt.close(fig)
 
 

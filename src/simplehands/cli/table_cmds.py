@@ -121,21 +121,35 @@ def build(
 @click.argument("table_dir", type=click.Path(path_type=Path))
 @json_option
 def info(table_dir: Path, as_json: bool) -> None:
-    """Summarize the grasp table in TABLE_DIR."""
+    """Summarize the grasp table in TABLE_DIR (counts, spec, pose classes)."""
+    from simplehands.localize.table_classes import pose_class_summary
     from simplehands.tables.info import table_info
+    from simplehands.tables.storage import load
 
     summary = table_info(table_dir)
+    summary["pose_classes"] = pose_class_summary(*load(table_dir))
     emit(summary, as_json)
 
 
 @click.command()
 @click.argument("table_dir", type=click.Path(path_type=Path))
 @click.option(
-    "--out", "out_file", required=True, type=click.Path(path_type=Path), help="PNG file to write."
+    "--out",
+    "out_file",
+    required=True,
+    type=click.Path(path_type=Path),
+    help="Figure to write: .png, .pdf or .svg.",
 )
 def plot(table_dir: Path, out_file: Path) -> None:
     """Scatter the table in encoder space, coloured by final pose class (Fig. 11b)."""
-    from simplehands.plots.table import plot_table_file
+    from simplehands._atomic import check_figure_path
+    from simplehands.localize.table_classes import table_classes
+    from simplehands.plots.table import plot_table_classes
+    from simplehands.tables.storage import load
 
-    plot_table_file(table_dir, out_file)
+    check_figure_path(out_file, "--out")
+    table, spec = load(table_dir)
+    found = table_classes(table, spec)
+    title = f"{spec.objects}, {spec.scene} scene, {spec.generator}: {found.n_classes} classes"
+    plot_table_classes(found.encoders, found.labels, out_file, before=found.before, title=title)
     click.echo(f"wrote {out_file}")

@@ -199,9 +199,9 @@ class SimpleHandSpec:
 
     def to_toml(self) -> str:
         """TOML text with a ``[hand]`` table."""
-        import tomli_w
+        from simplehands._toml import dumps_table
 
-        return tomli_w.dumps({"hand": self.to_dict()})
+        return dumps_table("hand", self.to_dict())
 
     @classmethod
     def from_toml(cls, text_or_path: str | Path) -> SimpleHandSpec:

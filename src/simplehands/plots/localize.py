@@ -68,7 +68,7 @@ def plot_evaluation(result: dict[str, Any], out_dir: str | Path) -> list[str]:
         ("confusion.png", plot_confusion),
     ):
         fig = fn(result)
-        paths.append(str(save_figure_atomic(fig, out / name, dpi=120)))
+        paths.append(str(save_figure_atomic(fig, out / name)))
         plt.close(fig)
     return paths
 

@@ -54,42 +54,39 @@ def plot_encoder_scatter(
     return fig
 
 
-def plot_table_file(table_dir: str | Path, out_file: str | Path) -> Path:
-    """Load a table, find its pose classes, write the encoder-space scatter.
+def plot_table_classes(
+    encoders: NDArray[np.float64],
+    labels: NDArray[np.int64],
+    out_file: str | Path,
+    *,
+    before: NDArray[np.float64] | None = None,
+    title: str = "",
+) -> Path:
+    """Write the encoder-space scatter of a table's grasps coloured by pose class.
 
     Tables from the ``refine`` generator also carry the kinematic encoders before
-    refinement; they get a second row of panels (Fig. 11c: the clusters shrink).
-    """
-    from simplehands.localize.classes import find_pose_classes
-    from simplehands.localize.features import table_features, table_poses
-    from simplehands.localize.from_table import object_symmetry
-    from simplehands.tables.storage import load
+    refinement (``before``); they get a second row of panels (Fig. 11c: the clusters
+    shrink). The format follows the extension of ``out_file`` (PNG, PDF or SVG).
 
-    table, spec = load(table_dir)
-    enc = table_features(table, use_actuator=False)
-    held = np.asarray(table.column("n_held").to_pylist())
-    labels = np.full(table.num_rows, -2, dtype=np.int64)
-    single = held == 1
-    found = find_pose_classes(
-        table_poses(table)[single], object_symmetry(spec.objects, spec.object_overrides)
-    )
-    labels[single] = found.labels
-    before = None
-    if "encoders_before" in table.column_names:
-        rows = table.column("encoders_before").to_pylist()
-        if all(r is not None for r in rows):
-            before = np.asarray(rows, dtype=np.float64)
-    title = f"{spec.objects}, {spec.scene} scene, {spec.generator}: {found.n_classes} classes"
+    Parameters
+    ----------
+    encoders : (n, N) float, rad
+    labels : (n,) int
+        As for :func:`plot_encoder_scatter`.
+    out_file : path
+    before : (n, N) float, rad, optional
+    title : str
+    """
     if before is None:
-        fig = plot_encoder_scatter(enc, labels, title=title)
+        fig = plot_encoder_scatter(encoders, labels, title=title)
     else:
-        pairs = min(3, enc.shape[1] * (enc.shape[1] - 1) // 2)
+        pairs = min(3, encoders.shape[1] * (encoders.shape[1] - 1) // 2)
         fig, axes = plt.subplots(2, pairs, figsize=(4 * pairs, 7.6), squeeze=False)
         plot_encoder_scatter(before, labels, axes=axes[0])
-        plot_encoder_scatter(enc, labels, axes=axes[1])
+        plot_encoder_scatter(encoders, labels, axes=axes[1])
         axes[0][0].set_title("kinematic (before refinement)", loc="left", fontsize=9)
         axes[1][0].set_title("refined (minimum energy)", loc="left", fontsize=9)
         fig.suptitle(title)
-    path = save_figure_atomic(fig, out_file, dpi=120)
+    path = save_figure_atomic(fig, out_file)
     plt.close(fig)
     return path

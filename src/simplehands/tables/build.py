@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import logging
 import os
+import threading
 import time
 from collections import Counter
 from dataclasses import dataclass, field
@@ -20,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from simplehands.errors import ParameterError, SimpleHandsError
-from simplehands.tables.chunk import run_chunk
+from simplehands.tables.chunk import PROGRESS_TOPIC, run_chunk
 from simplehands.tables.progress import Progress
 from simplehands.tables.spec import TableSpec
 from simplehands.tables.storage import inspect_out_dir, staging_dir
@@ -104,17 +105,37 @@ def build_table(
     held: Counter[int] = Counter()
     t0 = time.perf_counter()
 
+    # Grasps of each chunk the bar has counted (per-sample events), so a chunk's
+    # summary adds only the rest; a rerun chunk (killed worker) is not counted twice.
+    counted: Counter[int] = Counter()
+    lock = threading.Lock()
+    finished: set[int] = set()
+
+    def on_sample(chunk: int) -> None:
+        with lock:
+            if chunk in finished or counted[chunk] >= len(spec.chunk_range(chunk)):
+                return
+            counted[chunk] += 1
+        bar.update(1)
+
     def account(summary: dict[str, Any]) -> None:
         statuses.update(summary["status_counts"])
         held.update({int(k): v for k, v in summary["held_counts"].items()})
-        bar.update(summary["rows"])
+        with lock:
+            finished.add(summary["chunk"])
+            rest = summary["rows"] - counted[summary["chunk"]]
+        bar.update(max(rest, 0))
 
     try:
         if todo and workers == 0 and scheduler is None:
             for chunk in todo:
-                account(run_chunk(spec.to_dict(), chunk, str(out)))
+                account(
+                    run_chunk(
+                        spec.to_dict(), chunk, str(out), on_sample=lambda c=chunk: on_sample(c)
+                    )
+                )
         elif todo:
-            _run_on_dask(spec, todo, out, workers, scheduler, account)
+            _run_on_dask(spec, todo, out, workers, scheduler, account, on_sample)
     finally:
         bar.close()
         _remove_empty(staging_dir(out))
@@ -143,12 +164,12 @@ def validate_spec(spec: TableSpec) -> None:
         raise ParameterError(
             "generator", spec.generator, f"an importable generator ({exc})"
         ) from None
-    if spec.generator in ("dynamic", "kinematic", "refine"):
+    if spec.generator in ("dynamic", "kinematic", "refine", "bin_attempt"):
         from simplehands.tables.generators.common import hand_of, objects_of
 
         hand_of(spec)
         objects = objects_of(spec)
-        if spec.generator == "dynamic":
+        if spec.generator in ("dynamic", "bin_attempt"):
             from simplehands.sim.episode import EpisodeSpec
 
             try:
@@ -170,6 +191,7 @@ def _run_on_dask(
     workers: int | None,
     scheduler: str | None,
     account: Any,
+    on_sample: Any,
 ) -> None:
     from distributed import Client, LocalCluster, as_completed
 
@@ -188,6 +210,8 @@ def _run_on_dask(
     else:
         client = Client(scheduler)
     try:
+        # Per-sample progress events from the workers (chunk.PROGRESS_TOPIC).
+        client.subscribe_topic(PROGRESS_TOPIC, lambda event: on_sample(int(event[1]["chunk"])))
         spec_dict = spec.to_dict()
         futures = [
             client.submit(

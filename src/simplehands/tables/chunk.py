@@ -8,25 +8,31 @@ workers, or the order in which chunks run. Dask only maps :func:`run_chunk`.
 from __future__ import annotations
 
 import importlib
+import sys
 import time
 from collections import Counter
 from collections.abc import Callable
+from importlib.metadata import entry_points
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pyarrow as pa
 
+from simplehands.errors import ParameterError
 from simplehands.tables.schema import rows_to_table
-from simplehands.tables.spec import TableSpec
+from simplehands.tables.spec import GENERATOR_GROUP, TableSpec
 from simplehands.tables.storage import table_metadata, write_part
 
-#: Generator name -> "module:function" of ``sample(spec, sample_id, *, rng) -> row``.
+#: Built-in generator name -> "module:function" of ``sample(spec, sample_id, *, rng) -> row``.
 GENERATOR_FUNCTIONS: dict[str, str] = {
     "dynamic": "simplehands.tables.generators.dynamic:sample",
     "kinematic": "simplehands.tables.generators.kinematic:sample",
     "refine": "simplehands.tables.generators.refine:sample",
+    "bin_attempt": "simplehands.tables.generators.bin_attempt:sample",
 }
+
+ENTRY_POINT_GROUP = GENERATOR_GROUP
 
 SampleFunction = Callable[..., dict[str, Any]]
 
@@ -37,14 +43,49 @@ def sample_rng(seed: int, sample_id: int) -> np.random.Generator:
 
 
 def resolve_generator(name: str) -> SampleFunction:
-    """The sample function of generator ``name`` (a built-in or ``module:function``)."""
-    module_name, attr = GENERATOR_FUNCTIONS.get(name, name).split(":")
-    fn: SampleFunction = getattr(importlib.import_module(module_name), attr)
-    return fn
+    """The sample function of generator ``name``.
+
+    ``name`` is a built-in (:data:`GENERATOR_FUNCTIONS`) or a custom generator that an
+    installed package registers as an entry point of the group ``simplehands.generators``
+    (in its ``pyproject.toml``: ``[project.entry-points."simplehands.generators"]``
+    ``mine = "mypkg.gen:sample"``), named by the entry point's name (``mine``) or its
+    value (``mypkg.gen:sample``). A table config is data: it never makes this import
+    a module that no installed package registered.
+
+    Raises
+    ------
+    ParameterError
+        ``name`` is neither a built-in nor registered.
+    """
+    if name in GENERATOR_FUNCTIONS:
+        module_name, attr = GENERATOR_FUNCTIONS[name].split(":")
+        fn: SampleFunction = getattr(importlib.import_module(module_name), attr)
+        return fn
+    registered = entry_points(group=ENTRY_POINT_GROUP)
+    for ep in registered:
+        if name in (ep.name, ep.value):
+            loaded: SampleFunction = ep.load()
+            return loaded
+    names = sorted({*GENERATOR_FUNCTIONS, *(ep.name for ep in registered)})
+    raise ParameterError(
+        "generator",
+        name,
+        f"one of {', '.join(names)} (custom generators must be registered by an installed "
+        f"package under the entry-point group {ENTRY_POINT_GROUP!r})",
+    )
 
 
-def generate_chunk(spec: TableSpec, chunk: int) -> pa.Table:
-    """All rows of chunk ``chunk``, as an Arrow table with the spec in its metadata."""
+#: Dask event topic of per-sample progress: ``{"chunk": c}`` once per finished sample.
+PROGRESS_TOPIC = "simplehands-table-progress"
+
+
+def generate_chunk(
+    spec: TableSpec, chunk: int, *, on_sample: Callable[[], None] | None = None
+) -> pa.Table:
+    """All rows of chunk ``chunk``, as an Arrow table with the spec in its metadata.
+
+    ``on_sample`` is called after each sample (progress); it does not touch the data.
+    """
     sample = resolve_generator(spec.generator)
     rows = []
     for sample_id in spec.chunk_range(chunk):
@@ -53,17 +94,40 @@ def generate_chunk(spec: TableSpec, chunk: int) -> pa.Table:
         row["sample_id"] = sample_id
         row.setdefault("wall_time", time.perf_counter() - t0)
         rows.append(row)
+        if on_sample is not None:
+            on_sample()
     return rows_to_table(rows, table_metadata(spec))
 
 
-def run_chunk(spec_dict: dict[str, Any], chunk: int, out_dir: str) -> dict[str, Any]:
+def _dask_reporter(chunk: int) -> Callable[[], None] | None:
+    """Inside a Dask worker: a callback that posts one progress event per sample."""
+    if "distributed" not in sys.modules:
+        return None
+    from distributed import get_worker
+
+    try:
+        worker = get_worker()
+    except ValueError:  # not running in a worker
+        return None
+    return lambda: worker.log_event(PROGRESS_TOPIC, {"chunk": chunk})
+
+
+def run_chunk(
+    spec_dict: dict[str, Any],
+    chunk: int,
+    out_dir: str,
+    *,
+    on_sample: Callable[[], None] | None = None,
+) -> dict[str, Any]:
     """The task Dask maps: build chunk ``chunk``, write its part, return a summary.
 
-    Only the summary travels back to the client; the rows stay in the part file.
+    Only the summary travels back to the client; the rows stay in the part file. On a
+    Dask worker each finished sample also posts a :data:`PROGRESS_TOPIC` event, so the
+    client's progress moves grasp by grasp; ``on_sample`` does that in-process.
     """
     spec = TableSpec.from_dict(spec_dict)
     t0 = time.perf_counter()
-    table = generate_chunk(spec, chunk)
+    table = generate_chunk(spec, chunk, on_sample=on_sample or _dask_reporter(chunk))
     write_part(Path(out_dir), chunk, table)
     return {
         "chunk": chunk,

@@ -1,31 +1,45 @@
-"""Progress of a long build: a live bar on a terminal, periodic log lines otherwise."""
+"""Progress of long work: a live bar with ETA on a terminal, periodic log lines otherwise.
+
+Every long command (table builds, campaigns, figures, videos) reports progress item by
+item through :class:`Progress`. On a terminal it is a tqdm bar (rate and ETA) on
+stderr; elsewhere (logs, CI, a pipe) it is an INFO line of the ``simplehands`` logger
+every ``log_interval`` seconds and one at the end, so logs stay short. The CLI turns it
+off with ``--json`` and ``-q`` (the logger's level is then WARNING).
+"""
 
 from __future__ import annotations
 
+import logging
 import sys
+import threading
 import time
-from typing import TextIO
+from typing import Any, TextIO
+
+LOG = logging.getLogger("simplehands.progress")
 
 
 class Progress:
     """Report ``done`` of ``total`` units.
 
-    On a terminal the line is redrawn in place at most ~10 times a second; elsewhere
-    (logs, CI) one line is printed every ``log_interval`` seconds and at the end, so
-    logs stay short.
-
     Parameters
     ----------
     total : int
-        Units of work (samples).
+        Units of work (grasps, trials, figures, frames).
     label : str
-        Prefix of every line.
+        What is counted; the prefix of every line.
     stream : file, optional
-        Where to write; default stderr.
+        Where the terminal bar goes; default stderr. Whether it is a terminal decides
+        between the bar and log lines.
     enabled : bool, optional
-        ``False`` silences it; ``None`` (default) enables it.
+        ``False`` silences it; ``None`` (default) enables it unless the level of the
+        ``simplehands`` logger is set above INFO (``simplehands -q``).
     log_interval : float
         Seconds between log lines when not on a terminal.
+
+    Notes
+    -----
+    :meth:`update` may be called from another thread (a Dask client's event handler);
+    a lock keeps the count and the output consistent.
     """
 
     def __init__(
@@ -40,44 +54,76 @@ class Progress:
         self.total = max(int(total), 0)
         self.label = label
         self.stream = stream if stream is not None else sys.stderr
-        self.enabled = True if enabled is None else enabled
+        if enabled is None:
+            # `simplehands -q` sets the package logger above INFO; a library user who
+            # configured nothing (level NOTSET) still gets the bar on a terminal.
+            pkg = logging.getLogger("simplehands")
+            enabled = pkg.level == logging.NOTSET or pkg.level <= logging.INFO
+        self.enabled = enabled
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
         self.log_interval = log_interval
         self.done = 0
         self.start = time.perf_counter()
         self._last = self.start
+        self._lock = threading.Lock()
+        self._closed = False
+        self._bar: Any = None
+        if self.enabled and self.tty:
+            from tqdm import tqdm
 
-    def update(self, n: int) -> None:
+            self._bar = tqdm(
+                total=self.total,
+                desc=label,
+                unit="",
+                file=self.stream,
+                dynamic_ncols=True,
+                leave=True,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n_fmt}/{total_fmt} "
+                "[{elapsed}<{remaining}, {rate_fmt}]",
+            )
+
+    def __enter__(self) -> Progress:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def update(self, n: int = 1) -> None:
         """Add ``n`` finished units."""
-        self.done += n
-        now = time.perf_counter()
-        if not self.enabled:
-            return
-        if self.tty and now - self._last >= 0.1:
-            self._last = now
-            self.stream.write("\r" + self._line(now))
-            self.stream.flush()
-        elif not self.tty and now - self._last >= self.log_interval:
-            self._last = now
-            self.stream.write(self._line(now) + "\n")
-            self.stream.flush()
+        with self._lock:
+            self.done += n
+            if not self.enabled or self._closed:
+                return
+            if self._bar is not None:
+                self._bar.update(n)
+                return
+            now = time.perf_counter()
+            if now - self._last >= self.log_interval:
+                self._last = now
+                LOG.info(self.line(now))
 
     def close(self) -> None:
-        """Print the final line."""
-        if not self.enabled:
-            return
-        line = self._line(time.perf_counter())
-        self.stream.write(("\r" + line + "\n") if self.tty else (line + "\n"))
-        self.stream.flush()
+        """End the bar, or log the final line."""
+        with self._lock:
+            if self._closed:
+                return
+            self._closed = True
+            if not self.enabled:
+                return
+            if self._bar is not None:
+                self._bar.close()
+            else:
+                LOG.info(self.line(time.perf_counter()))
 
-    def _line(self, now: float) -> str:
+    def line(self, now: float | None = None) -> str:
+        """One status line: ``label: done/total (pct) rate/s, eta``."""
+        now = time.perf_counter() if now is None else now
         elapsed = now - self.start
         frac = self.done / self.total if self.total else 1.0
         rate = self.done / elapsed if elapsed > 0 else 0.0
         eta = (self.total - self.done) / rate if rate > 0 else float("inf")
-        bar = "#" * int(30 * frac)
-        eta_text = f"{eta:6.0f}s" if eta != float("inf") else "     ?"
+        eta_text = f"{eta:.0f} s" if eta != float("inf") else "?"
         return (
-            f"{self.label}: [{bar:<30}] {self.done}/{self.total} "
-            f"{100 * frac:5.1f}% {rate:7.1f}/s eta {eta_text}"
+            f"{self.label}: {self.done}/{self.total} ({100 * frac:.1f}%), "
+            f"{rate:.2f}/s, {elapsed:.0f} s elapsed, eta {eta_text}"
         )

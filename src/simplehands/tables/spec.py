@@ -19,7 +19,9 @@ from typing import Any
 
 from simplehands.errors import ParameterError, SimpleHandsError
 
-GENERATORS = ("dynamic", "kinematic", "refine")
+GENERATORS = ("dynamic", "kinematic", "refine", "bin_attempt")
+#: Bin preparations before a blind grasp (``bin_attempt`` tables, Sec. 1.1).
+PREPARATIONS = ("none", "shake", "sweep", "shake+sweep")
 SCENES = ("table", "palm", "bin")
 SAMPLERS = ("resting", "uniform", "disk")
 
@@ -65,9 +67,11 @@ class TableSpec:
         ``"table"``, ``"palm"`` or ``"bin"``.
     generator : str
         ``"dynamic"`` (MuJoCo episodes), ``"kinematic"`` (fingers close to first
-        contact), ``"refine"`` (kinematic, then annealed to minimum energy), or a
-        custom ``"package.module:function"`` with the signature of
-        :func:`simplehands.tables.chunk.resolve_generator`'s functions.
+        contact), ``"refine"`` (kinematic, then annealed to minimum energy),
+        ``"bin_attempt"`` (one prepared blind attempt on a fresh bin), or a custom
+        generator registered by an installed package under the entry-point group
+        ``simplehands.generators`` (its name or its ``"package.module:function"``;
+        see :func:`simplehands.tables.chunk.resolve_generator`).
     samples : int
         Number of grasps in the table.
     seed : int
@@ -84,7 +88,13 @@ class TableSpec:
         Size overrides of the object, e.g. ``{"radius": 0.02}``.
     episode : dict
         Settings of the grasp episode (``simplehands.sim.EpisodeSpec`` fields, e.g.
-        ``{"reach_depth": 0.03}``) for the ``dynamic`` generator; empty = defaults.
+        ``{"reach_depth": 0.03}``) for the ``dynamic`` and ``bin_attempt``
+        generators; empty = defaults.
+    preparations : tuple of str
+        ``bin_attempt`` only: the preparations drawn evenly before each attempt, each
+        one of ``none``, ``shake``, ``sweep``, ``shake+sweep``. Left out of
+        :meth:`to_dict` (and so of the digest) when empty, so that the specs of
+        other tables read and hash as before it existed.
     """
 
     objects: str = "sphere"
@@ -98,15 +108,19 @@ class TableSpec:
     friction: float = 0.0
     object_overrides: dict[str, Any] = field(default_factory=dict)
     episode: dict[str, Any] = field(default_factory=dict)
+    preparations: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if self.scene not in SCENES:
             raise ParameterError("scene", self.scene, f"one of {', '.join(SCENES)}")
-        if self.generator not in GENERATORS and not _is_import_path(self.generator):
+        _check_preparations(self.generator, self.scene, self.preparations)
+        object.__setattr__(self, "preparations", tuple(self.preparations))
+        if self.generator not in GENERATORS and not _is_custom(self.generator):
             raise ParameterError(
                 "generator",
                 self.generator,
-                f"one of {', '.join(GENERATORS)}, or a custom 'package.module:function'",
+                f"one of {', '.join(GENERATORS)}, or a custom generator registered by an "
+                f"installed package under the entry-point group {GENERATOR_GROUP!r}",
             )
         _check_int("samples", self.samples, 1)
         _check_int("seed", self.seed, 0)
@@ -136,7 +150,12 @@ class TableSpec:
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON/TOML-able dict; :meth:`from_dict` inverts it."""
-        return asdict(self)
+        d = asdict(self)
+        if not d["preparations"]:
+            del d["preparations"]
+        else:
+            d["preparations"] = list(d["preparations"])
+        return d
 
     @property
     def data_dict(self) -> dict[str, Any]:
@@ -186,6 +205,7 @@ class TableSpec:
             "friction": (int, float),
             "object_overrides": dict,
             "episode": dict,
+            "preparations": (list, tuple),
         }
         for key, typ in types.items():
             if key in kwargs and (
@@ -212,10 +232,39 @@ class TableSpec:
         return replace(self, **given)
 
 
-def _is_import_path(text: str) -> bool:
-    """``package.module:function``, the form of a custom generator."""
-    module, sep, attr = text.partition(":")
-    return bool(sep) and all(p.isidentifier() for p in module.split(".")) and attr.isidentifier()
+#: Entry-point group under which installed packages register custom generators.
+GENERATOR_GROUP = "simplehands.generators"
+
+
+def registered_generators() -> dict[str, str]:
+    """Custom generators registered by installed packages: name -> ``"module:function"``."""
+    from importlib.metadata import entry_points
+
+    return {ep.name: ep.value for ep in entry_points(group=GENERATOR_GROUP)}
+
+
+def _is_custom(text: str) -> bool:
+    """A registered custom generator, named by its entry point's name or value."""
+    registered = registered_generators()
+    return text in registered or text in registered.values()
+
+
+def _check_preparations(generator: str, scene: str, preparations: Any) -> None:
+    if generator != "bin_attempt":
+        if preparations:
+            raise ParameterError(
+                "preparations", preparations, "empty unless generator is bin_attempt"
+            )
+        return
+    if scene != "bin":
+        raise ParameterError("scene", scene, "'bin' for the bin_attempt generator")
+    if not isinstance(preparations, list | tuple) or not preparations:
+        raise ParameterError(
+            "preparations", preparations, f"a non-empty list of {', '.join(PREPARATIONS)}"
+        )
+    for p in preparations:
+        if p not in PREPARATIONS:
+            raise ParameterError("preparations", p, f"one of {', '.join(PREPARATIONS)}")
 
 
 def _check_int(name: str, value: Any, low: int, high: int | None = None) -> None:

@@ -15,6 +15,8 @@ from pathlib import Path
 from typing import Any
 
 from simplehands._atomic import write_text_atomic
+from simplehands._json import to_jsonable
+from simplehands.tables.progress import Progress
 
 #: The parts, in the paper's order: (module name, what it reproduces).
 PARTS: tuple[tuple[str, str], ...] = (
@@ -25,25 +27,28 @@ PARTS: tuple[tuple[str, str], ...] = (
 )
 
 
-def reproduce_all(out_dir: str | Path) -> dict[str, Any]:
+def reproduce_all(out_dir: str | Path, *, progress: bool | None = None) -> dict[str, Any]:
     """Run every part, write its figures and ``summary.json`` into ``out_dir``.
+
+    ``progress`` shows one step per part (:class:`~simplehands.tables.progress.Progress`;
+    ``None``: on unless ``simplehands -q``).
 
     Returns
     -------
     dict
         ``{part: {...numbers...}, "seconds": {part: wall time}}``.
     """
-    from simplehands.cli.output import to_jsonable
-
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     summary: dict[str, Any] = {}
     seconds: dict[str, float] = {}
-    for name, _ in PARTS:
-        module = importlib.import_module(f"{__name__}.{name}")
-        t0 = time.perf_counter()
-        summary[name] = module.reproduce(out)
-        seconds[name] = round(time.perf_counter() - t0, 3)
+    with Progress(len(PARTS), "figures", enabled=progress) as bar:
+        for name, _ in PARTS:
+            module = importlib.import_module(f"{__name__}.{name}")
+            t0 = time.perf_counter()
+            summary[name] = module.reproduce(out)
+            seconds[name] = round(time.perf_counter() - t0, 3)
+            bar.update(1)
     summary["seconds"] = seconds
     write_text_atomic(out / "summary.json", json.dumps(to_jsonable(summary), indent=2) + "\n")
     return summary

@@ -60,7 +60,7 @@ def reproduce(out_dir: Path, *, radius: float = 1.0, stiffness: float = 1.0) -> 
             )
         result[name] = part
     fig = plot_fig4(x, y, surfaces[0], surfaces[1], scale=stiffness * radius**2)
-    save_figure_atomic(fig, out / "fig4.png", dpi=110)
+    save_figure_atomic(fig, out / "fig4.png")
     import matplotlib.pyplot as plt
 
     plt.close(fig)

@@ -86,7 +86,7 @@ def reproduce(
             f"k_f = {finger_stiffness:g}, k_m = {motor_stiffness:g}"
         ),
     )
-    save_figure_atomic(fig, out / "fig8.png", dpi=110)
+    save_figure_atomic(fig, out / "fig8.png")
     plt.close(fig)
     return {
         "radius": 1.0,

@@ -131,7 +131,7 @@ def reproduce(out_dir: Path) -> dict[str, Any]:
             ("small offsets, pi/10000", small_10000.eigenvalues, small_10000.crossover_ratio),
         ],
     )
-    save_figure_atomic(fig, out / "fig5.png", dpi=110)
+    save_figure_atomic(fig, out / "fig5.png")
     plt.close(fig)
 
     sizes = {"small": SMALL_RATIO, "medium": large.crossover_ratio, "large": LARGE_RATIO}
@@ -157,7 +157,7 @@ def reproduce(out_dir: Path) -> dict[str, Any]:
     ):
         numbers, full, zoom = surfaces(offset, sizes)
         fig = plot_surfaces(full, zoom, title=title)
-        save_figure_atomic(fig, out / fig_name, dpi=100)
+        save_figure_atomic(fig, out / fig_name)
         plt.close(fig)
         result[f"{offset}_offsets"] = numbers
     return result
