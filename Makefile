@@ -31,7 +31,7 @@ pytest: install
 
 # The docs site (mkdocs.yml), built strict: a broken link or reference fails it.
 docs: install
-	$(BIN)/mkdocs build --strict --quiet --site-dir site
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --quiet --site-dir site
 
 test: lint typecheck docs pytest
 

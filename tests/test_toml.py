@@ -7,7 +7,7 @@ import tomllib
 
 import pytest
 import tomli_w
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from simplehands._toml import dumps_table
@@ -27,6 +27,7 @@ tables = st.dictionaries(
 )
 
 
+@settings(deadline=None)  # timing is not under test; the machine is shared
 @given(tables)
 def test_what_it_writes_reads_back_as_tomli_w_writes_it(data: dict[str, object]) -> None:
     ours = tomllib.loads(dumps_table("t", data))

@@ -108,3 +108,10 @@ def test_ctrl_c_prints_one_line_with_the_resume_hint(tmp_path: Path) -> None:
     assert lines[-1].startswith("simplehands: interrupted; ")
     assert "--resume" in lines[-1]
     assert "Traceback" not in err
+
+
+def test_predict_help_shows_the_syntax_that_works() -> None:
+    # The help once offered "give them after the option", which click refuses.
+    result = CliRunner().invoke(cli, ["localize", "predict", "-h"])
+    assert "--encoders 0.9 --encoders 0.8" in " ".join(result.output.split())
+    assert "after the option" not in result.output

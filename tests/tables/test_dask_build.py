@@ -19,6 +19,8 @@ from simplehands.tables.storage import load
 HERE = Path(__file__).parent
 GEN = "random_generator:sample"
 
+pytestmark = pytest.mark.integration  # Dask clusters and subprocess builds
+
 
 def spec(**kw: object) -> TableSpec:
     base = {"generator": GEN, "samples": 60, "chunk_size": 10, "seed": 11}

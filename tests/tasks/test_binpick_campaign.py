@@ -17,9 +17,12 @@ from simplehands.tasks.binpick_score import decision_outcome
 
 #: A tiny bin table may hold no single-object grasp on some CPU (bins are chaotic): the
 #: localizer then warns and never accepts, which these structural tests allow.
-pytestmark = pytest.mark.filterwarnings(
-    "ignore:the table holds no single-object grasp:simplehands.errors.SimpleHandsWarning"
-)
+pytestmark = [
+    pytest.mark.filterwarnings(
+        "ignore:the table holds no single-object grasp:simplehands.errors.SimpleHandsWarning"
+    ),
+    pytest.mark.integration,  # whole campaigns, end to end
+]
 
 #: A tiny campaign: 3 parts, 3 trials, 2 attempts each; a 10-grasp table a strategy.
 TINY = CampaignSpec(objects="cylinder:3", strategy="plain", trials=3, attempts=2, table_samples=10)

@@ -1,4 +1,4 @@
-"""``simplehands figures``: the paper's Figs. 4-9 as PNG files and ``summary.json``."""
+"""``simplehands figures``: the paper's Figs. 4-9 as PNG, PDF or SVG files and ``summary.json``."""
 
 from __future__ import annotations
 
@@ -15,14 +15,22 @@ from simplehands.cli.output import emit, json_option
     "out_dir",
     type=click.Path(file_okay=False, path_type=Path),
     required=True,
-    help="Folder for the PNG files and summary.json.",
+    help="Folder for the figures and summary.json.",
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["png", "pdf", "svg"]),
+    default="png",
+    show_default=True,
+    help="Format of the figures.",
 )
 @json_option
-def figures(out_dir: Path, as_json: bool) -> None:
+def figures(out_dir: Path, fmt: str, as_json: bool) -> None:
     """Write the paper's Figs. 4-9 and the numbers behind them into OUT."""
     from simplehands.tasks.section2 import reproduce_all
 
-    summary = reproduce_all(out_dir, progress=False if as_json else None)
+    summary = reproduce_all(out_dir, fmt=fmt, progress=False if as_json else None)
     emit(summary, as_json, summary=_summary_text(summary, out_dir))
 
 

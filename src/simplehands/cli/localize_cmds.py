@@ -123,7 +123,8 @@ def fit(table_dir: Path, out_file: Path, as_json: bool, **settings: Any) -> None
     type=float,
     multiple=True,
     required=True,
-    help="Encoder values, rad (repeat, or give them after the option).",
+    help="Encoder value of one finger, rad; repeat once a finger: "
+    "--encoders 0.9 --encoders 0.8 --encoders 1.0.",
 )
 @click.option("--actuator", type=float, default=None, help="Actuator coordinate, rad.")
 @click.option("--load", type=float, default=None, help="Wrist load after the withdraw, N.")

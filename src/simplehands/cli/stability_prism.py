@@ -65,7 +65,7 @@ def parse_vertices(text: str) -> list[tuple[float, float]]:
     "plot_path",
     type=click.Path(dir_okay=False, path_type=Path),
     default=None,
-    help="Write the face-up level surface of U (Fig. 9) to this PNG.",
+    help="Write the face-up level surface of U (Fig. 9) to this figure (.png, .pdf or .svg).",
 )
 @json_option
 def prism(
@@ -84,11 +84,15 @@ def prism(
 
     import numpy as np
 
+    from simplehands._atomic import check_figure_path
     from simplehands.errors import check_finite, check_int_range
     from simplehands.geometry.polygon import ConvexPolygon
     from simplehands.stability.layout import FingerLayout
     from simplehands.stability.prism import LARGE_OFFSET, PrismGrasp
     from simplehands.stability.prism_minima import find_minima, mirror_pairs
+
+    if plot_path is not None:
+        check_figure_path(plot_path, "--plot")
 
     check_int_range("--starts", starts, 1, 100_000)
     polygon = (
@@ -172,7 +176,7 @@ def prism(
     "plot_path",
     type=click.Path(dir_okay=False, path_type=Path),
     default=None,
-    help="Write the path and its Hessian eigenvalues to this PNG.",
+    help="Write the path and its Hessian eigenvalues to this figure (.png, .pdf or .svg).",
 )
 @json_option
 def nonisolated(
@@ -186,9 +190,12 @@ def nonisolated(
     """A rectangle prism that slides along a path of equilibria (end of Sec. 2.3)."""
     import numpy as np
 
+    from simplehands._atomic import check_figure_path
     from simplehands.stability.nonisolated import sliding_prism, trace_path
     from simplehands.tasks.section2.prism import nonisolated_summary
 
+    if plot_path is not None:
+        check_figure_path(plot_path, "--plot")
     sp = sliding_prism(s_a=s_a, half_length=half_length, height=height, palm_radius=palm_radius)
     path = trace_path(sp.grasp, sp.q0)
     result: dict[str, Any] = {

@@ -39,7 +39,7 @@ def _plot_option(f: Any) -> Any:
         "plot_path",
         type=click.Path(dir_okay=False, path_type=Path),
         default=None,
-        help="Write a PNG figure here.",
+        help="Write a figure here (.png, .pdf or .svg).",
     )(f)
 
 
@@ -57,10 +57,10 @@ def _delta(offset: str | None, offset_delta: float | None) -> float | None:
 
 
 def _check_plot_path(path: Path | None) -> None:
-    from simplehands.errors import ParameterError
+    from simplehands._atomic import check_figure_path
 
-    if path is not None and path.suffix.lower() != ".png":
-        raise ParameterError("--plot", str(path), "a file name ending in .png")
+    if path is not None:
+        check_figure_path(path, "--plot")
 
 
 def _parse_ratio(text: str, delta: float | None, fingers: int, finger_radius: float) -> float:

@@ -29,7 +29,11 @@ from simplehands.cli.output import emit, json_option
 @click.option("--object", "object_", default=None, help="Object name (single-object scenes).")
 @click.option("--objects", default=None, help="Object counts for bins, e.g. cylinder:10.")
 @click.option("--scene", default=None, help="table, palm or bin.")
-@click.option("--generator", default=None, help="dynamic, kinematic or refine.")
+@click.option(
+    "--generator",
+    default=None,
+    help="dynamic, kinematic, refine, bin_attempt, or a registered custom generator.",
+)
 @click.option("--samples", type=int, default=None, help="Number of grasps.")
 @click.option("--seed", type=int, default=None, help="Root seed.")
 @click.option("--chunk-size", type=int, default=None, help="Samples per part/task.")

@@ -38,8 +38,8 @@ def plot_success_by_attempt(
     for name, (k, rate, ci) in curves.items():
         (line,) = ax.plot(k, rate, marker="o", label=name)
         ax.fill_between(k, ci[0], ci[1], color=line.get_color(), alpha=0.15)
-    ax.set_xlabel("attempt")
-    ax.set_ylabel("trials picked by this attempt")
+    ax.set_xlabel("attempt k (count)")
+    ax.set_ylabel("trials picked by attempt k (fraction)")
     ax.set_ylim(0.0, 1.0)
     ax.grid(alpha=0.3)
     if curves:

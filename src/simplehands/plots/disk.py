@@ -59,9 +59,9 @@ def plot_potential_surface(
         rstride=2,
         cstride=2,
     )
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
-    ax.set_zlabel("U")
+    ax.set_xlabel("x (length unit of a)")
+    ax.set_ylabel("y (length unit of a)")
+    ax.set_zlabel("U (k length$^2$)")
     if zlim is not None:
         ax.set_zlim(*zlim)
     ax.set_title(title)

@@ -35,8 +35,8 @@ def plot_reliability(result: dict[str, Any], ax: Any = None) -> Figure:
     rel = result["reliability"]
     ax.plot([0, 1], [0, 1], color="grey", ls=":", lw=1)
     ax.scatter(rel["bin_confidence"], rel["bin_accuracy"], s=10 + np.sqrt(rel["bin_count"]))
-    ax.set_xlabel("calibrated confidence")
-    ax.set_ylabel("observed accuracy")
+    ax.set_xlabel("calibrated confidence (probability)")
+    ax.set_ylabel("observed accuracy (fraction)")
     ax.set_title(f"Reliability (ECE {rel['ece'][0]:.3f})")
     return fig
 
@@ -52,8 +52,8 @@ def plot_confusion(result: dict[str, Any], ax: Any = None) -> Figure:
     ticks = ["0", "1", "2+"]
     ax.set_xticks(range(3), ticks)
     ax.set_yticks(range(3), ticks)
-    ax.set_xlabel("predicted held")
-    ax.set_ylabel("true held")
+    ax.set_xlabel("predicted held (objects)")
+    ax.set_ylabel("true held (objects)")
     ax.set_title("Singulation")
     return fig
 

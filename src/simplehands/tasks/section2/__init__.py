@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from simplehands._atomic import write_text_atomic
+from simplehands._atomic import check_figure_path, write_text_atomic
 from simplehands._json import to_jsonable
 from simplehands.tables.progress import Progress
 
@@ -27,8 +27,12 @@ PARTS: tuple[tuple[str, str], ...] = (
 )
 
 
-def reproduce_all(out_dir: str | Path, *, progress: bool | None = None) -> dict[str, Any]:
+def reproduce_all(
+    out_dir: str | Path, *, fmt: str = "png", progress: bool | None = None
+) -> dict[str, Any]:
     """Run every part, write its figures and ``summary.json`` into ``out_dir``.
+
+    ``fmt`` is the figures' format: ``png``, ``pdf`` or ``svg``.
 
     ``progress`` shows one step per part (:class:`~simplehands.tables.progress.Progress`;
     ``None``: on unless ``simplehands -q``).
@@ -38,6 +42,7 @@ def reproduce_all(out_dir: str | Path, *, progress: bool | None = None) -> dict[
     dict
         ``{part: {...numbers...}, "seconds": {part: wall time}}``.
     """
+    check_figure_path(f"figure.{fmt}", "--format")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     summary: dict[str, Any] = {}
@@ -46,7 +51,7 @@ def reproduce_all(out_dir: str | Path, *, progress: bool | None = None) -> dict[
         for name, _ in PARTS:
             module = importlib.import_module(f"{__name__}.{name}")
             t0 = time.perf_counter()
-            summary[name] = module.reproduce(out)
+            summary[name] = module.reproduce(out, fmt=fmt)
             seconds[name] = round(time.perf_counter() - t0, 3)
             bar.update(1)
     summary["seconds"] = seconds

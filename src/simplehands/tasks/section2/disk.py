@@ -9,7 +9,9 @@ from typing import Any
 GRID = 41
 
 
-def reproduce(out_dir: Path, *, radius: float = 1.0, stiffness: float = 1.0) -> dict[str, Any]:
+def reproduce(
+    out_dir: Path, *, radius: float = 1.0, stiffness: float = 1.0, fmt: str = "png"
+) -> dict[str, Any]:
     """Write ``fig4.png`` into ``out_dir`` and return the numbers behind it.
 
     Returns
@@ -60,9 +62,9 @@ def reproduce(out_dir: Path, *, radius: float = 1.0, stiffness: float = 1.0) -> 
             )
         result[name] = part
     fig = plot_fig4(x, y, surfaces[0], surfaces[1], scale=stiffness * radius**2)
-    save_figure_atomic(fig, out / "fig4.png")
+    save_figure_atomic(fig, out / f"fig4.{fmt}")
     import matplotlib.pyplot as plt
 
     plt.close(fig)
-    result["figure"] = str(out / "fig4.png")
+    result["figure"] = str(out / f"fig4.{fmt}")
     return result

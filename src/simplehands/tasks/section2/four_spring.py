@@ -23,6 +23,7 @@ def reproduce(
     finger_stiffness: float = 10.0,
     motor_stiffness: float = 1.0,
     motor_offset: float = 0.5 * math.pi,
+    fmt: str = "png",
 ) -> dict[str, Any]:
     """Write ``fig8.png`` into ``out_dir`` and return the numbers behind it.
 
@@ -86,7 +87,7 @@ def reproduce(
             f"k_f = {finger_stiffness:g}, k_m = {motor_stiffness:g}"
         ),
     )
-    save_figure_atomic(fig, out / "fig8.png")
+    save_figure_atomic(fig, out / f"fig8.{fmt}")
     plt.close(fig)
     return {
         "radius": 1.0,
@@ -100,5 +101,5 @@ def reproduce(
         "escape_saddle_distance": float(rho[i_top]),
         "three_spring_large_offset_eigenvalues": lam3.tolist(),
         "three_spring_marginal": bool(np.max(np.abs(lam3)) < 1e-9 * finger_stiffness),
-        "figure": str(out / "fig8.png"),
+        "figure": str(out / f"fig8.{fmt}"),
     }

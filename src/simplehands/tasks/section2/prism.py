@@ -143,7 +143,9 @@ def level_surface_figure(
     return fig, info, (x, psi, energy, level)
 
 
-def reproduce(out_dir: Path, *, seed: int = 0, starts: int = 120) -> dict[str, Any]:
+def reproduce(
+    out_dir: Path, *, seed: int = 0, starts: int = 120, fmt: str = "png"
+) -> dict[str, Any]:
     """Compute Fig. 9 and the non-isolated case; write the three PNG files.
 
     Returns
@@ -177,7 +179,7 @@ def reproduce(out_dir: Path, *, seed: int = 0, starts: int = 120) -> dict[str, A
     well = min(up, key=lambda m: m.energy)
     u_min = well.energy
     seed_idx = (_nearest(x, well.q[0]), _nearest(x, well.q[1]), _nearest(psi, well.q[2]))
-    files = [save_figure_atomic(fig, out / "fig9.png")]
+    files = [save_figure_atomic(fig, out / f"fig9.{fmt}")]
     plt.close(fig)
 
     # Closer view of one well: a finer grid over the well's extent at the Fig. 9 level.
@@ -232,13 +234,13 @@ def reproduce(out_dir: Path, *, seed: int = 0, starts: int = 120) -> dict[str, A
         axs=(fig.add_subplot(1, 3, 2), fig.add_subplot(1, 3, 3)),
     )
     fig.tight_layout()
-    files.append(save_figure_atomic(fig, out / "fig9_well.png"))
+    files.append(save_figure_atomic(fig, out / f"fig9_well.{fmt}"))
     plt.close(fig)
 
     sp = sliding_prism()
     path = trace_path(sp.grasp, sp.q0)
     fig = plot_traced_path(sp.grasp, path)
-    files.append(save_figure_atomic(fig, out / "nonisolated.png"))
+    files.append(save_figure_atomic(fig, out / f"nonisolated.{fmt}"))
     plt.close(fig)
 
     return {

@@ -102,7 +102,7 @@ def surfaces(offset: str, sizes: dict[str, float]) -> tuple[dict[str, Any], list
     return numbers, full, zoom
 
 
-def reproduce(out_dir: Path) -> dict[str, Any]:
+def reproduce(out_dir: Path, *, fmt: str = "png") -> dict[str, Any]:
     """Write ``fig5.png``, ``fig6.png`` and ``fig7.png`` into ``out_dir``.
 
     Returns
@@ -131,7 +131,7 @@ def reproduce(out_dir: Path) -> dict[str, Any]:
             ("small offsets, pi/10000", small_10000.eigenvalues, small_10000.crossover_ratio),
         ],
     )
-    save_figure_atomic(fig, out / "fig5.png")
+    save_figure_atomic(fig, out / f"fig5.{fmt}")
     plt.close(fig)
 
     sizes = {"small": SMALL_RATIO, "medium": large.crossover_ratio, "large": LARGE_RATIO}
@@ -146,12 +146,12 @@ def reproduce(out_dir: Path) -> dict[str, Any]:
     for offset, fig_name, title in (
         (
             "large",
-            "fig6.png",
+            f"fig6.{fmt}",
             "Fig. 6: large offsets (the springs would close the fingers to the palm)",
         ),
         (
             "small",
-            "fig7.png",
+            f"fig7.{fmt}",
             "Fig. 7: small offsets (deflection pi/10; pi/10000 for the small sphere)",
         ),
     ):

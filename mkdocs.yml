@@ -1,0 +1,77 @@
+site_name: simplehands
+site_description: Design, analyse and simulate simple robot hands; localize grasped objects from finger encoders.
+docs_dir: docs
+site_dir: site
+strict: true
+
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - content.code.copy
+
+markdown_extensions:
+  - admonition
+  - tables
+  - toc:
+      permalink: true
+  - attr_list
+  - pymdownx.superfences
+  - pymdownx.snippets:
+      base_path: ["."]
+      check_paths: true
+  - mkdocs-click
+
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [src]
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: false
+            show_submodules: true
+            members_order: source
+            filters: ["!^_"]
+            heading_level: 2
+
+# Pages other branches add (docs/guide/performance.md, reliability.md, section3.md,
+# design.md) join the nav when they are merged; the lead adds them here.
+nav:
+  - Home: index.md
+  - Guide:
+      - Stability (Sec. 2): guide/stability.md
+      - Objects and poses: guide/objects.md
+      - Simulation: guide/simulation.md
+      - Grasp tables (Sec. 3.1): guide/tables.md
+      - Localization (Sec. 3.3): guide/localization.md
+      - Bin picking (Sec. 1.1): guide/binpick.md
+      - Command line: guide/cli.md
+      - Development: guide/development.md
+  - Architecture: architecture.md
+  - Conventions: conventions.md
+  - Derivations:
+      - derivations/index.md
+      - Sphere: derivations/sphere.md
+      - Disk and four-spring hand: derivations/disk-four-spring.md
+      - Prism: derivations/prism.md
+      - Objects: derivations/objects.md
+      - Simulation: derivations/sim.md
+      - Capture: derivations/capture.md
+      - Localizer speed: derivations/localize-perf.md
+      - Bin picking: derivations/binpick.md
+  - Reference:
+      - reference/index.md
+      - geometry: reference/geometry.md
+      - hands: reference/hands.md
+      - stability: reference/stability.md
+      - sim: reference/sim.md
+      - tables: reference/tables.md
+      - localize: reference/localize.md
+      - plots: reference/plots.md
+      - tasks: reference/tasks.md
+      - Command line: reference/cli.md
+  - Results:
+      - Benchmarks: results/benchmarks.md
