@@ -48,6 +48,7 @@ nav:
       - Grasp tables (Sec. 3.1): guide/tables.md
       - Localization (Sec. 3.3): guide/localization.md
       - Bin picking (Sec. 1.1): guide/binpick.md
+      - Reproducing the paper: guide/reproduce.md
       - Command line: guide/cli.md
       - Development: guide/development.md
   - Architecture: architecture.md

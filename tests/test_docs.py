@@ -5,7 +5,8 @@ tests"):
 
 - ``console`` blocks: ``$ `` lines are bash commands (``\\`` continues one), run in a
   fresh temporary folder; the lines up to the next ``$ `` are the expected output
-  (stdout and stderr together). ``...`` matches any lines; text after two spaces and
+  (stdout and stderr together; none shown: not compared, but no traceback).
+  ``...`` matches any lines; text after two spaces and
   ``# `` on an output line is a comment of the doc; numbers compare to a relative
   1e-6; wall-clock times (a number before ``ms wall`` / ``s wall``, or a duration
   ``in 9.6 s``) are not compared.
@@ -175,7 +176,7 @@ def _run_console(block: Block, cwd: Path) -> None:
             check=False,
         )
         got = (proc.stdout + proc.stderr).splitlines()
-        if block.mark == "no-output":
+        if block.mark == "no-output" or not any(w.strip() for w in want):
             assert "Traceback" not in proc.stderr, (cmd, proc.stderr)
             continue
         assert _matches(got, want), (

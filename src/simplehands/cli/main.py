@@ -35,6 +35,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "Bin picking: grasp, classify, retry; compare strategies (Sec. 1.1).",
     ),
     "figures": ("simplehands.cli.figures:figures", "Reproduce the paper's Figs. 4-9."),
+    "reproduce": (
+        "simplehands.cli.reproduce:reproduce",
+        "Every figure and number of the paper on one page (--quick: minutes).",
+    ),
     "demo": ("simplehands.cli.demo:demo", "Run the main job on the default configuration."),
 }
 
