@@ -38,7 +38,8 @@ def test_off_a_terminal_it_logs_lines(caplog: pytest.LogCaptureFixture) -> None:
         bar.close()
     assert out.getvalue() == ""  # no bar drawn into a log
     lines = [r.getMessage() for r in caplog.records]
-    assert len(lines) == 4 and lines[-1].startswith("trials: 3/3 (100.0%)")
+    # One line an update (interval 0), and the end only once.
+    assert len(lines) == 3 and lines[-1].startswith("trials: 3/3 (100.0%)")
     assert "eta" in lines[0]
 
 
@@ -48,10 +49,11 @@ def test_quiet_turns_it_off(caplog: pytest.LogCaptureFixture) -> None:
     pkg.setLevel(logging.WARNING)  # what `simplehands -q` does
     try:
         out = _Terminal()
-        bar = Progress(2, "x", stream=out)
-        bar.update(2)
-        bar.close()
-        assert not bar.enabled and out.getvalue() == ""
+        for enabled in (None, True):  # -q wins over a caller that asks for progress
+            bar = Progress(2, "x", stream=out, enabled=enabled)
+            bar.update(2)
+            bar.close()
+            assert not bar.enabled and out.getvalue() == ""
     finally:
         pkg.setLevel(old)
 
@@ -77,3 +79,11 @@ def test_a_build_reports_every_grasp(
     # Grasp by grasp, not once per chunk (2 chunks). On Dask the events of a chunk may
     # trail its result (then its summary counts the rest), so ask for most of them.
     assert _Recorder.calls.count(1) >= (20 if workers == 0 else 10)
+
+
+def test_off_a_terminal_a_short_job_logs_only_its_end(caplog: pytest.LogCaptureFixture) -> None:
+    with caplog.at_level(logging.INFO, logger="simplehands.progress"):
+        with Progress(5, "figures", stream=io.StringIO(), log_interval=60.0) as bar:
+            bar.update(5)
+    lines = [r.getMessage() for r in caplog.records]
+    assert len(lines) == 1 and lines[0].startswith("figures: 5/5 (100.0%)")

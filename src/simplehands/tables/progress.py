@@ -31,8 +31,8 @@ class Progress:
         Where the terminal bar goes; default stderr. Whether it is a terminal decides
         between the bar and log lines.
     enabled : bool, optional
-        ``False`` silences it; ``None`` (default) enables it unless the level of the
-        ``simplehands`` logger is set above INFO (``simplehands -q``).
+        ``False`` silences it; ``None`` (default) or ``True`` enable it unless the
+        level of the ``simplehands`` logger is set above INFO (``simplehands -q``).
     log_interval : float
         Seconds between log lines when not on a terminal.
 
@@ -54,12 +54,12 @@ class Progress:
         self.total = max(int(total), 0)
         self.label = label
         self.stream = stream if stream is not None else sys.stderr
-        if enabled is None:
-            # `simplehands -q` sets the package logger above INFO; a library user who
-            # configured nothing (level NOTSET) still gets the bar on a terminal.
-            pkg = logging.getLogger("simplehands")
-            enabled = pkg.level == logging.NOTSET or pkg.level <= logging.INFO
-        self.enabled = enabled
+        # `simplehands -q` sets the package logger above INFO, which wins over a
+        # caller's True; a library user who configured nothing (level NOTSET) still
+        # gets the bar on a terminal.
+        pkg = logging.getLogger("simplehands")
+        quiet = pkg.level != logging.NOTSET and pkg.level > logging.INFO
+        self.enabled = enabled is not False and not quiet
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
         self.log_interval = log_interval
         self.done = 0
@@ -67,6 +67,7 @@ class Progress:
         self._last = self.start
         self._lock = threading.Lock()
         self._closed = False
+        self._logged = -1  # `done` at the last log line (the end is logged once)
         self._bar: Any = None
         if self.enabled and self.tty:
             from tqdm import tqdm
@@ -100,6 +101,7 @@ class Progress:
             now = time.perf_counter()
             if now - self._last >= self.log_interval:
                 self._last = now
+                self._logged = self.done
                 LOG.info(self.line(now))
 
     def close(self) -> None:
@@ -112,7 +114,7 @@ class Progress:
                 return
             if self._bar is not None:
                 self._bar.close()
-            else:
+            elif self._logged != self.done:
                 LOG.info(self.line(time.perf_counter()))
 
     def line(self, now: float | None = None) -> str:
