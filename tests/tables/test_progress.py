@@ -82,8 +82,10 @@ def test_a_build_reports_every_grasp(
 
 
 def test_off_a_terminal_a_short_job_logs_only_its_end(caplog: pytest.LogCaptureFixture) -> None:
-    with caplog.at_level(logging.INFO, logger="simplehands.progress"):
-        with Progress(5, "figures", stream=io.StringIO(), log_interval=60.0) as bar:
-            bar.update(5)
+    with (
+        caplog.at_level(logging.INFO, logger="simplehands.progress"),
+        Progress(5, "figures", stream=io.StringIO(), log_interval=60.0) as bar,
+    ):
+        bar.update(5)
     lines = [r.getMessage() for r in caplog.records]
     assert len(lines) == 1 and lines[0].startswith("figures: 5/5 (100.0%)")
