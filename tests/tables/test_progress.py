@@ -89,3 +89,9 @@ def test_off_a_terminal_a_short_job_logs_only_its_end(caplog: pytest.LogCaptureF
         bar.update(5)
     lines = [r.getMessage() for r in caplog.records]
     assert len(lines) == 1 and lines[0].startswith("figures: 5/5 (100.0%)")
+
+
+def test_nothing_to_do_logs_nothing(caplog: pytest.LogCaptureFixture) -> None:
+    with caplog.at_level(logging.INFO, logger="simplehands.progress"):
+        Progress(0, "grasps", stream=io.StringIO()).close()
+    assert caplog.records == []

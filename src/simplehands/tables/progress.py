@@ -114,7 +114,8 @@ class Progress:
                 return
             if self._bar is not None:
                 self._bar.close()
-            elif self._logged != self.done:
+            elif self._logged != self.done and self.total > 0:
+                # (Nothing to do, e.g. a cached table, is not worth a line.)
                 LOG.info(self.line(time.perf_counter()))
 
     def line(self, now: float | None = None) -> str:
