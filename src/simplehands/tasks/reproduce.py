@@ -60,8 +60,9 @@ SECTION2: dict[str, Item] = {
     ),
     "four_spring": Item(
         "Fig. 8: the sphere in the four-spring hand",
-        "The medium sphere of radius one, finger springs of stiffness 10 and a motor "
-        "spring of stiffness 1: a potential surface with a well at the centre.",
+        "'Fig. 8 plots the potential surface and several contours, for the medium "
+        "sphere, where the finger springs are ten times stiffer than the motor spring' "
+        "(stiffness 10 and 1, radius one); the paper states no stability result for it.",
         "simplehands stability four-spring --radius 1",
         "None in the model; the contact subsets are enumerated as the paper does.",
         ("fig8",),
