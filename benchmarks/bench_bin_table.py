@@ -36,7 +36,7 @@ import numpy as np
 import simplehands
 from simplehands.hands.simple_hand import bin_hand
 from simplehands.sim import BIN_FRICTION
-from simplehands.tables.chunk import sample_rng
+from simplehands.tables.chunk import resolve_generator, sample_rng
 from simplehands.tasks import binpick_tables
 
 Z95 = 1.959963984540054
@@ -62,7 +62,8 @@ def run(strategy: str, samples: int, seed: int) -> dict[str, Any]:
         "friction": BIN_FRICTION,
     }
     spec = binpick_tables.table_spec(strategy, **kwargs)
-    fn = getattr(binpick_tables, binpick_tables.GENERATOR_OF[strategy])
+    # The spec names its generator (bin_attempt here, a module:function in 6544049).
+    fn = resolve_generator(spec.generator)
     cpu, steps, held, status, bins = [], [], [], [], []
     for i in range(samples):
         t0 = time.process_time()

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from simplehands.cli.output import emit
+from simplehands.cli.sim_objects import single_object
 from simplehands.errors import ParameterError, SimpleHandsError
 
 
@@ -25,12 +26,11 @@ def barrett_hand(kw: dict[str, Any]) -> Any:
 
 def barrett_scene(kw: dict[str, Any], scene_kind: str) -> Any:
     """The table scene with the catalog object of ``--object``."""
-    from simplehands.cli.sim_grasp import _single_object
     from simplehands.sim.barrett_scene import BarrettScene
 
     if scene_kind != "table":
         raise ParameterError("--scene", scene_kind, "table with --hand barrett (Sec. 3.2)")
-    return BarrettScene(_single_object(kw), friction=kw["scene_friction"] or 0.5)
+    return BarrettScene(single_object(kw), friction=kw["scene_friction"] or 0.5)
 
 
 def export_barrett(kw: dict[str, Any], scene_kind: str, out: Path, as_json: bool) -> None:

@@ -10,6 +10,7 @@ from typing import Any
 import click
 
 from simplehands.cli.output import emit, json_option
+from simplehands.cli.sim_objects import single_object
 from simplehands.errors import SimpleHandsError
 
 
@@ -124,14 +125,6 @@ def _hand(kw: dict[str, Any]) -> Any:
     return SimpleHandSpec.from_dict(data)
 
 
-def _single_object(kw: dict[str, Any]) -> Any:
-    from simplehands.geometry import make_object
-
-    names = ("radius", "length", "density", "scale")
-    overrides = {k: kw[k] for k in names if kw.get(k) is not None}
-    return make_object(kw["object_name"], **overrides)
-
-
 def _scene(kw: dict[str, Any], kind: str) -> Any:
     from simplehands.geometry import parse_object_counts
     from simplehands.sim import SceneSpec
@@ -141,7 +134,7 @@ def _scene(kw: dict[str, Any], kind: str) -> Any:
         return SceneSpec(kind="bin", objects=objects, friction=kw["scene_friction"])
     return SceneSpec(
         kind=kind,
-        objects=((_single_object(kw), 1),),
+        objects=((single_object(kw), 1),),
         offset_xy=kw["offset_xy"],
         friction=kw["scene_friction"],
     )

@@ -29,7 +29,11 @@ from simplehands.cli.output import emit, json_option
 @click.option("--object", "object_", default=None, help="Object name (single-object scenes).")
 @click.option("--objects", default=None, help="Object counts for bins, e.g. cylinder:10.")
 @click.option("--scene", default=None, help="table, palm or bin.")
-@click.option("--generator", default=None, help="dynamic, kinematic or refine.")
+@click.option(
+    "--generator",
+    default=None,
+    help="dynamic, kinematic, refine, bin_attempt, or a registered custom generator.",
+)
 @click.option("--samples", type=int, default=None, help="Number of grasps.")
 @click.option("--seed", type=int, default=None, help="Root seed.")
 @click.option("--chunk-size", type=int, default=None, help="Samples per part/task.")
@@ -139,24 +143,34 @@ def build(
 @click.argument("table_dir", type=click.Path(path_type=Path))
 @json_option
 def info(table_dir: Path, as_json: bool) -> None:
-    """Summarize the grasp table in TABLE_DIR."""
+    """Summarize the grasp table in TABLE_DIR (counts, spec, pose classes)."""
+    from simplehands.localize.table_classes import pose_class_summary
     from simplehands.tables.info import table_info
+    from simplehands.tables.storage import load
 
     summary = table_info(table_dir)
+    summary["pose_classes"] = pose_class_summary(*load(table_dir))
     emit(summary, as_json)
 
 
 @click.command()
 @click.argument("table_dir", type=click.Path(path_type=Path))
 @click.option(
-    "--out", "out_file", required=True, type=click.Path(path_type=Path), help="PNG file to write."
+    "--out",
+    "out_file",
+    required=True,
+    type=click.Path(path_type=Path),
+    help="Figure to write: .png, .pdf or .svg.",
 )
 def plot(table_dir: Path, out_file: Path) -> None:
     """Scatter the table in encoder space, coloured by final pose class (Fig. 11b);
     a dynamic Barrett table: Fig. 10 (resting poses, outliers, one grasp per cluster)."""
-    from simplehands.plots.table import plot_table_file
-    from simplehands.tables.storage import load_metadata
+    from simplehands._atomic import check_figure_path
+    from simplehands.localize.table_classes import table_classes
+    from simplehands.plots.table import plot_table_classes
+    from simplehands.tables.storage import load, load_metadata
 
+    check_figure_path(out_file, "--out")
     if load_metadata(table_dir)["spec"].get("generator") == "barrett-dynamic":
         from simplehands.cli.sim_grasp import _prepare_gl
 
@@ -167,5 +181,9 @@ def plot(table_dir: Path, out_file: Path) -> None:
         click.echo(f"wrote {out_file}")
         return
 
-    plot_table_file(table_dir, out_file)
+    check_figure_path(out_file, "--out")
+    table, spec = load(table_dir)
+    found = table_classes(table, spec)
+    title = f"{spec.objects}, {spec.scene} scene, {spec.generator}: {found.n_classes} classes"
+    plot_table_classes(found.encoders, found.labels, out_file, before=found.before, title=title)
     click.echo(f"wrote {out_file}")

@@ -3,7 +3,7 @@
 trimesh and coacd are imported lazily inside :mod:`simplehands.geometry.mesh`.
 """
 
-from simplehands.geometry.catalog import make_object, parse_object_counts
+from simplehands.geometry.catalog import make_object, object_from_dict, parse_object_counts
 from simplehands.geometry.mesh import MeshObject
 from simplehands.geometry.objects import (
     PLASTIC_DENSITY,
@@ -13,7 +13,6 @@ from simplehands.geometry.objects import (
     ObjectSpec,
     Prism,
     Sphere,
-    object_from_dict,
 )
 from simplehands.geometry.polygon import ConvexPolygon
 from simplehands.geometry.poses import (

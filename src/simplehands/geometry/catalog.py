@@ -190,3 +190,43 @@ def parse_object_counts(text: str, **overrides: Any) -> tuple[tuple[ObjectSpec, 
         kw = {k: v for k, v in overrides.items() if k in OVERRIDES.get(key, ())}
         out.append((make_object(name, **kw), count))
     return tuple(out)
+
+
+_KINDS = ("sphere", "cylinder", "box", "capsule", "prism", "mesh", "mug")
+
+
+def object_from_dict(d: dict[str, Any]) -> ObjectSpec:
+    """Rebuild an object from its :meth:`to_dict` form (meshes are re-read from disk).
+
+    Here, above every object module, so that no object module imports another
+    (``objects`` ↔ ``mesh`` and ``objects`` → ``mug`` → ``resting`` → ``objects`` were
+    circles).
+    """
+    if not isinstance(d, dict) or d.get("kind") not in _KINDS:
+        kind = d.get("kind") if isinstance(d, dict) else d
+        raise ParameterError("object", kind, f"a dict with kind in {list(_KINDS)}")
+    kind = d["kind"]
+    args = {k: v for k, v in d.items() if k != "kind"}
+    try:
+        if kind == "sphere":
+            return Sphere(**args)
+        if kind == "cylinder":
+            return Cylinder(**args)
+        if kind == "capsule":
+            return Capsule(**args)
+        if kind == "box":
+            return Box(size=tuple(args.pop("size")), **args)
+        if kind == "prism":
+            poly = ConvexPolygon(np.asarray(args.pop("vertices"), dtype=np.float64))
+            return Prism(poly, **args)
+        if kind == "mug":
+            from simplehands.geometry.mug import Mug
+
+            return Mug(**args)
+    except TypeError as exc:  # unknown or missing keys
+        raise ParameterError("object", d, f"the fields of a {kind} ({exc})") from None
+    # trimesh only when needed
+    from simplehands.geometry.mesh import MeshObject
+
+    mesh: ObjectSpec = MeshObject.from_dict(d)
+    return mesh

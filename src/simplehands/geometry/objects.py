@@ -390,37 +390,3 @@ def polygon_second_moments(vertices: FloatArray) -> tuple[float, float, float]:
     jyy = float(np.sum(c * (y * y + y * y1 + y1 * y1)) / 12.0)
     jxy = float(np.sum(c * (x * y1 + 2 * x * y + 2 * x1 * y1 + x1 * y)) / 24.0)
     return jxx, jyy, jxy
-
-
-_KINDS = ("sphere", "cylinder", "box", "capsule", "prism", "mesh", "mug")
-
-
-def object_from_dict(d: dict[str, Any]) -> ObjectSpec:
-    """Rebuild an object from its :meth:`to_dict` form (meshes are re-read from disk)."""
-    if not isinstance(d, dict) or d.get("kind") not in _KINDS:
-        kind = d.get("kind") if isinstance(d, dict) else d
-        raise ParameterError("object", kind, f"a dict with kind in {list(_KINDS)}")
-    kind = d["kind"]
-    args = {k: v for k, v in d.items() if k != "kind"}
-    try:
-        if kind == "sphere":
-            return Sphere(**args)
-        if kind == "cylinder":
-            return Cylinder(**args)
-        if kind == "capsule":
-            return Capsule(**args)
-        if kind == "box":
-            return Box(size=tuple(args.pop("size")), **args)
-        if kind == "prism":
-            poly = ConvexPolygon(np.asarray(args.pop("vertices"), dtype=np.float64))
-            return Prism(poly, **args)
-        if kind == "mug":
-            from simplehands.geometry.mug import Mug
-
-            return Mug(**args)
-    except TypeError as exc:  # unknown or missing keys
-        raise ParameterError("object", d, f"the fields of a {kind} ({exc})") from None
-    from simplehands.geometry.mesh import MeshObject  # trimesh only when needed
-
-    mesh: ObjectSpec = MeshObject.from_dict(d)
-    return mesh

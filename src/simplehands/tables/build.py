@@ -11,6 +11,7 @@ recomputed.
 
 from __future__ import annotations
 
+import threading
 import time
 from collections import Counter
 from dataclasses import dataclass, field
@@ -18,8 +19,8 @@ from pathlib import Path
 from typing import Any
 
 from simplehands.errors import ParameterError, SimpleHandsError
-from simplehands.tables.chunk import run_chunk
-from simplehands.tables.executor import map_jobs
+from simplehands.tables.chunk import PROGRESS_TOPIC, run_chunk
+from simplehands.tables.executor import choose_executor, map_jobs
 from simplehands.tables.progress import Progress
 from simplehands.tables.spec import TableSpec
 from simplehands.tables.storage import inspect_out_dir, staging_dir
@@ -103,21 +104,46 @@ def build_table(
     held: Counter[int] = Counter()
     t0 = time.perf_counter()
 
+    # Grasps of each chunk the bar has counted (per-sample events), so a chunk's
+    # summary adds only the rest; a rerun chunk (killed worker) is not counted twice.
+    counted: Counter[int] = Counter()
+    lock = threading.Lock()
+    finished: set[int] = set()
+
+    def on_sample(chunk: int) -> None:
+        with lock:
+            if chunk in finished or counted[chunk] >= len(spec.chunk_range(chunk)):
+                return
+            counted[chunk] += 1
+        bar.update(1)
+
     def account(summary: dict[str, Any]) -> None:
         statuses.update(summary["status_counts"])
         held.update({int(k): v for k, v in summary["held_counts"].items()})
-        bar.update(summary["rows"])
+        with lock:
+            finished.add(summary["chunk"])
+            rest = summary["rows"] - counted[summary["chunk"]]
+        bar.update(max(rest, 0))
 
     try:
         spec_dict, where = spec.to_dict(), str(out.resolve())
-        map_jobs(
-            run_chunk,
-            [(spec_dict, chunk, where) for chunk in todo],
-            account,
-            workers=workers,
-            scheduler=scheduler,
-            keys=[f"chunk-{spec.digest}-{chunk}" for chunk in todo],
-        )
+        kind = choose_executor(len(todo), workers, scheduler)
+        if kind == "inline":
+            # In this process the bar moves grasp by grasp through ``on_sample``.
+            for chunk in todo:
+                account(run_chunk(spec_dict, chunk, where, on_sample=lambda c=chunk: on_sample(c)))
+        else:
+            map_jobs(
+                run_chunk,
+                [(spec_dict, chunk, where) for chunk in todo],
+                account,
+                workers=workers,
+                scheduler=scheduler,
+                executor=kind,
+                keys=[f"chunk-{spec.digest}-{chunk}" for chunk in todo],
+                # Dask workers post one event per finished grasp (chunk.PROGRESS_TOPIC).
+                events=(PROGRESS_TOPIC, lambda event: on_sample(int(event[1]["chunk"]))),
+            )
     finally:
         bar.close()
         _remove_empty(staging_dir(out))
@@ -146,12 +172,12 @@ def validate_spec(spec: TableSpec) -> None:
         raise ParameterError(
             "generator", spec.generator, f"an importable generator ({exc})"
         ) from None
-    if spec.generator in ("dynamic", "kinematic", "refine"):
+    if spec.generator in ("dynamic", "kinematic", "refine", "bin_attempt"):
         from simplehands.tables.generators.common import hand_of, objects_of
 
         hand_of(spec)
         objects = objects_of(spec)
-        if spec.generator == "dynamic":
+        if spec.generator in ("dynamic", "bin_attempt"):
             from simplehands.sim.episode import EpisodeSpec
 
             try:

@@ -99,6 +99,7 @@ def map_jobs(
     scheduler: str | None = None,
     executor: str = "auto",
     keys: Sequence[str] | None = None,
+    events: tuple[str, Callable[[Any], None]] | None = None,
 ) -> str:
     """Run ``fn(*job)`` for every job; ``on_result(result)`` as each one finishes.
 
@@ -114,6 +115,9 @@ def map_jobs(
         As in :func:`choose_executor`.
     keys : sequence of str, optional
         Dask task keys (unique per job), so that a resubmitted build reuses them.
+    events : (topic, handler), optional
+        On Dask, ``handler(event)`` for every event the workers log under ``topic``
+        (progress within a job); the other executors ignore it.
 
     Returns
     -------
@@ -130,7 +134,7 @@ def map_jobs(
         n = cpu_count() if workers is None else workers
         _run_processes(fn, list(jobs), on_result, max(min(n, len(jobs)), 1))
     else:
-        _run_dask(fn, list(jobs), on_result, workers, scheduler, keys)
+        _run_dask(fn, list(jobs), on_result, workers, scheduler, keys, events)
     return kind
 
 
@@ -170,6 +174,7 @@ def _run_dask(
     workers: int | None,
     scheduler: str | None,
     keys: Sequence[str] | None,
+    events: tuple[str, Callable[[Any], None]] | None = None,
 ) -> None:
     from distributed import Client, LocalCluster, as_completed
 
@@ -192,6 +197,8 @@ def _run_dask(
                 f"--scheduler={scheduler!r}: no Dask scheduler answers there ({exc})"
             ) from None
     try:
+        if events is not None:
+            client.subscribe_topic(*events)
         futures = [
             client.submit(fn, *job, **({"key": keys[i]} if keys is not None else {}))
             for i, job in enumerate(jobs)

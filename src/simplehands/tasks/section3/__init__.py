@@ -319,7 +319,7 @@ def reproduce(
         "fig12": {"ambiguity": amb, "pose_error": errors},
         "seconds_tables": seconds_tables,
     }
-    from simplehands.cli.output import to_jsonable
+    from simplehands._json import to_jsonable
 
     write_text_atomic(out / "section3.json", json.dumps(to_jsonable(summary), indent=2))
     return summary
