@@ -3,6 +3,11 @@
 Outputs go to a temporary name in the destination folder and are renamed over the
 final name with :func:`os.replace` only once complete; a crash leaves at most a stray
 temporary file, never a truncated output.
+
+:func:`tempfile.mkstemp` creates its file with mode 0600 whatever the umask; the final
+file is given the mode an ordinary ``open(path, "w")`` would have given it
+(``0666 & ~umask``: 0644 under the usual umask 022), so that a shared report or model
+stays readable by the colleagues the umask allows.
 """
 
 from __future__ import annotations
@@ -10,8 +15,32 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
+import threading
 from collections.abc import Iterator
 from pathlib import Path
+
+_UMASK_LOCK = threading.Lock()
+
+
+def current_umask() -> int:
+    """The process's umask (read without changing it for other threads)."""
+    try:
+        # Linux reports it in /proc without the set-and-restore race of os.umask.
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    with _UMASK_LOCK:
+        mask = os.umask(0o022)
+        os.umask(mask)
+    return mask
+
+
+def file_mode() -> int:
+    """Mode of a new regular file under the current umask (``0666 & ~umask``)."""
+    return 0o666 & ~current_umask()
 
 
 @contextlib.contextmanager
@@ -30,6 +59,8 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     tmp = Path(tmp_name)
     try:
         yield tmp
+        if tmp.exists():
+            os.chmod(tmp, file_mode())
         os.replace(tmp, final)
     except BaseException:
         tmp.unlink(missing_ok=True)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 from pathlib import Path
@@ -84,6 +85,11 @@ JSON_KEYS = (
     help="Write report.html, results.json and trial.mp4 into this folder.",
 )
 @click.option("--no-video", is_flag=True, help="Leave the trial video out of the report.")
+@click.option(
+    "--resume",
+    is_flag=True,
+    help="Finish an interrupted campaign from the journal in the report folder.",
+)
 @json_option
 def binpick(as_json: bool, **kw: Any) -> None:
     """Pick parts blindly from a bin: reach, grasp, withdraw, classify, retry (Sec. 1.1)."""
@@ -91,8 +97,11 @@ def binpick(as_json: bool, **kw: Any) -> None:
         os.environ["MUJOCO_GL"] = "egl"
     from dataclasses import replace
 
-    from simplehands.errors import ParameterError
+    from simplehands.cli.guard import is_table_dir, writable_dir
+    from simplehands.errors import ParameterError, SimpleHandsError
     from simplehands.tasks.binpick import CampaignSpec, run_comparison
+    from simplehands.tasks.binpick_journal import Journal, stop_on_signals
+    from simplehands.tasks.binpick_report import check_report_dir
     from simplehands.tasks.binpick_strategy import check_strategy, parse_compare
 
     # Validate everything before any work.
@@ -103,9 +112,6 @@ def binpick(as_json: bool, **kw: Any) -> None:
     )
     if kw["workers"] is not None and kw["workers"] < 0:
         raise ParameterError("--workers", kw["workers"], "an integer >= 0")
-    report = kw["report_dir"]
-    if report is not None and report.exists() and not report.is_dir():
-        raise ParameterError("--report", str(report), "a folder")
     spec = CampaignSpec(
         objects=kw["objects"],
         strategy=strategies[0],
@@ -119,17 +125,83 @@ def binpick(as_json: bool, **kw: Any) -> None:
         table_kind=kw["table_kind"],
         use_load=not kw["no_load"],
     )
-    results = run_comparison(
-        replace(spec), strategies, cache=kw["cache"], workers=kw["workers"], progress=not as_json
+    # Every destination, before the first grasp: a campaign is never lost at the end.
+    report = kw["report_dir"]
+    folder, name = (report, "--report") if report is not None else (PARTIAL, "partial results")
+    check_report_dir(name, folder)
+    if kw["cache"] is not None:
+        if is_table_dir(kw["cache"]):
+            raise ParameterError("--cache", str(kw["cache"]), "a cache folder, not a table")
+        writable_dir("--cache", kw["cache"])
+    created = not folder.exists()
+    writable_dir(name, folder)
+    journal = Journal(
+        folder,
+        {"spec": spec.to_dict(), "strategies": list(strategies)},
+        resume=kw["resume"],
     )
-    interrupted = any(r.interrupted for r in results.values())
-    result = _result(results, kw["compare"] is not None)
-    saved = _save(results, report, interrupted, video=not kw["no_video"])
-    if saved is not None:
-        result["saved"] = str(saved)
-    emit(result, as_json, summary=_summary(results, spec, saved, interrupted))
+    with stop_on_signals() as signals:
+        try:
+            results = run_comparison(
+                replace(spec),
+                strategies,
+                cache=kw["cache"],
+                workers=kw["workers"],
+                progress=not as_json,
+                journal=journal,
+            )
+        except KeyboardInterrupt:
+            # Stopped before any trial (building or fitting the table): nothing to save.
+            journal.close()
+            _tidy(folder, created)
+            code = 128 + (signals[0] if signals else 2)
+            click.echo(
+                "simplehands: interrupted before the first trial; no attempt was made "
+                "(the table build resumes where it stopped when run again)",
+                err=True,
+            )
+            sys.exit(code)
+        interrupted = any(r.interrupted for r in results.values())
+        result = _result(results, kw["compare"] is not None)
+        journal.close()
+        try:
+            saved = _save(
+                results, folder, report is not None, interrupted, video=not kw["no_video"]
+            )
+        except OSError as exc:
+            raise SimpleHandsError(
+                f"{name}={str(folder)!r}: the report could not be written ({exc.strerror}); "
+                f"every attempt record is in {journal.path}"
+            ) from None
+        if not interrupted:
+            journal.remove()
+            _tidy(folder, created)
+        if saved is not None and (report is not None or interrupted):
+            result["saved"] = str(saved)
+        emit(result, as_json, summary=_summary(results, spec, saved, interrupted))
     if interrupted:
-        sys.exit(130)
+        n = sum(len(r.records) for r in results.values())
+        trials = sum(int(r.summary["trials"]) for r in results.values())
+        code = 128 + (signals[0] if signals else 2)
+        click.echo(
+            f"simplehands: interrupted: {n} attempt records ({trials} trials) saved in "
+            f"{folder / 'results.json'} and {journal.path}; run the same command with "
+            "--resume to finish the campaign",
+            err=True,
+        )
+        sys.exit(code)
+
+
+#: Where a campaign without ``--report`` keeps its journal (and, if interrupted, the
+#: results so far).
+PARTIAL = Path("binpick-partial")
+
+
+def _tidy(folder: Path, created: bool) -> None:
+    """Remove the journal folder if this run created it and left nothing in it."""
+    if created:
+        with contextlib.suppress(OSError):
+            folder.rmdir()
 
 
 def _result(results: dict[str, Any], compare: bool) -> dict[str, Any]:
@@ -147,17 +219,18 @@ def _result(results: dict[str, Any], compare: bool) -> dict[str, Any]:
 
 
 def _save(
-    results: dict[str, Any], report: Path | None, interrupted: bool, *, video: bool
+    results: dict[str, Any], folder: Path, report: bool, interrupted: bool, *, video: bool
 ) -> Path | None:
-    """Write the report where asked; after Ctrl-C without ``--report``, results.json here."""
-    from simplehands.tasks.binpick_report import write_report
+    """Write the report where asked; after an interrupt without ``--report``, results.json.
 
-    if report is not None:
-        return write_report(results, report, video=video and not interrupted)
+    Returns the file written (``None`` when there was nothing to write).
+    """
+    from simplehands.tasks.binpick_report import write_report, write_results
+
+    if report:
+        return write_report(results, folder, video=video and not interrupted)
     if interrupted:
-        from simplehands.tasks.binpick_report import write_results
-
-        return write_results(results, Path("binpick-partial"))
+        return write_results(results, folder)
     return None
 
 

@@ -4,6 +4,7 @@ The stateful, thin layer (ARCHITECTURE.md): specs in, frozen outcomes out; MuJoC
 ``MjData`` stays inside :class:`~simplehands.sim.physics.Physics`.
 """
 
+from simplehands._mujoco_log import route_mujoco_log
 from simplehands.sim.episode import (
     EpisodeSpec,
     bin_episode,
@@ -20,6 +21,8 @@ from simplehands.sim.outcome import GraspOutcome
 from simplehands.sim.physics import Physics
 from simplehands.sim.scene import BIN_FRICTION, SceneSpec, scene_mjcf
 from simplehands.sim.settle import SettleCriteria, SettleDetector
+
+route_mujoco_log()  # MuJoCo's warnings: never MUJOCO_LOG.TXT in the user's folder
 
 __all__ = [
     "BIN_FRICTION",

@@ -11,6 +11,7 @@ chunks are built; a worker killed mid-chunk has its chunk recomputed by Dask.
 
 from __future__ import annotations
 
+import functools
 import logging
 import os
 import time
@@ -23,7 +24,7 @@ from simplehands.errors import ParameterError, SimpleHandsError
 from simplehands.tables.chunk import run_chunk
 from simplehands.tables.progress import Progress
 from simplehands.tables.spec import TableSpec
-from simplehands.tables.storage import inspect_out_dir, staging_dir
+from simplehands.tables.storage import exclusive_out_dir, inspect_out_dir, staging_dir
 
 
 @dataclass(frozen=True, slots=True)
@@ -62,6 +63,18 @@ class BuildReport:
         }
 
 
+def _exclusive(fn: Any) -> Any:
+    """Run ``fn(spec, out_dir, ...)`` holding ``out_dir``'s lock (one writer at a time)."""
+
+    @functools.wraps(fn)
+    def locked(spec: TableSpec, out_dir: str | Path, **kwargs: Any) -> BuildReport:
+        with exclusive_out_dir(Path(out_dir)):
+            return fn(spec, out_dir, **kwargs)  # type: ignore[no-any-return]
+
+    return locked
+
+
+@_exclusive
 def build_table(
     spec: TableSpec,
     out_dir: str | Path,
@@ -77,7 +90,8 @@ def build_table(
     ----------
     spec : TableSpec
     out_dir : path
-        Table folder; refused if it holds anything but parts of this spec's table.
+        Table folder; refused if it holds anything but parts of this spec's table, or
+        if another build holds its lock (``.OUT.lock`` beside it).
     workers : int, optional
         Local worker processes (default: the CPU count); 0 = no Dask, in process.
     scheduler : str, optional

@@ -28,6 +28,7 @@ import numpy as np
 
 from simplehands.errors import ParameterError
 from simplehands.tables.progress import Progress
+from simplehands.tasks.binpick_journal import Journal
 from simplehands.tasks.binpick_score import decision_outcome, summarize
 from simplehands.tasks.binpick_strategy import (
     TABLE_KINDS,
@@ -488,6 +489,7 @@ def run_campaign(
     workers: int | None = None,
     progress: bool | None = None,
     on_record: Callable[[dict[str, Any]], None] | None = None,
+    journal: Journal | None = None,
 ) -> CampaignResult:
     """Run ``spec``'s campaign (building its table first if it is not cached).
 
@@ -497,37 +499,54 @@ def run_campaign(
         Worker processes for the table build and the bins (0 or 1: this process).
     on_record : callable, optional
         Called with every attempt record as it is made (serial runs only).
+    journal : Journal, optional
+        Append every record to it as it is made (serial runs; a whole bin's as the bin
+        returns with workers); the bins it already holds done are not rerun.
 
     Returns
     -------
     CampaignResult
-        With ``interrupted=True`` and the trials so far if Ctrl-C stopped it.
+        With ``interrupted=True`` and the trials so far if Ctrl-C stopped it; every
+        finished record appears once.
     """
     t0 = time.perf_counter()
     path, table = prepare_table(spec, cache, workers=workers or 0, progress=progress)
     jobs = bin_jobs(spec, path)
+    done = journal.done if journal is not None else {}
     records: list[dict[str, Any]] = []
     interrupted = False
     bar = Progress(spec.trials, f"{spec.strategy} trials", enabled=progress)
+    todo = []
+    for job in jobs:
+        kept = done.get((spec.strategy, job.index))
+        if kept is None:
+            todo.append(job)
+        else:
+            records.extend(kept)
+            bar.update(job.n_trials)
 
     def count_trials(rec: dict[str, Any]) -> None:
         if rec["accept"] or rec["attempt"] == spec.attempts:
             bar.update(1)
+        if journal is not None:
+            journal.record(rec)
         if on_record is not None:
             on_record(rec)
 
     try:
-        if workers is None or workers <= 1 or len(jobs) == 1:
+        if workers is None or workers <= 1 or len(todo) <= 1:
             # Records reach ``records`` as they are made, so Ctrl-C keeps them all.
             sink = _chain(records, count_trials)
-            for job in jobs:
+            for job in todo:
+                if journal is not None:
+                    journal.start(spec.strategy, job.index)
                 run_bin(job, on_record=sink)
+                if journal is not None:
+                    journal.finish(spec.strategy, job.index)
         else:
-            records = _run_parallel(jobs, workers, bar)
-    except _Partial as part:
-        records, interrupted = part.records, True
+            _run_parallel(todo, workers, bar, records, journal)
     except KeyboardInterrupt:
-        interrupted = True
+        interrupted = True  # SIGINT, or SIGTERM under ``stop_on_signals``
     finally:
         bar.close()
     records.sort(key=lambda r: (r["trial"], r["attempt"]))
@@ -553,31 +572,54 @@ def _chain(
     return on
 
 
-def _run_parallel(jobs: list[_Bin], workers: int, bar: Any) -> list[dict[str, Any]]:
+def _ignore_sigint() -> None:
+    """Worker initializer: Ctrl-C is the parent's to handle (no worker tracebacks)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _run_parallel(
+    jobs: list[_Bin],
+    workers: int,
+    bar: Any,
+    records: list[dict[str, Any]],
+    journal: Journal | None,
+) -> None:
+    """Run the bins on worker processes; each bin's records reach ``records`` once.
+
+    A bin's records are appended (and journaled) as its worker returns them, so an
+    interrupt keeps exactly the bins that finished; the workers still running are
+    terminated rather than waited for, so a second Ctrl-C is never needed.
+    """
     import multiprocessing
+    from concurrent.futures import as_completed
 
-    records: list[dict[str, Any]] = []
     ctx = multiprocessing.get_context("spawn")  # MuJoCo and threads do not fork well
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        futures = [pool.submit(_run_bin_job, job) for job in jobs]
-        try:
-            for f, job in zip(futures, jobs, strict=True):
-                records.extend(f.result())
-                bar.update(job.n_trials)
-        except KeyboardInterrupt:
-            for f in futures:
-                f.cancel()
-            for f in futures:
-                if f.done() and not f.cancelled() and f.exception() is None:
-                    records.extend(f.result())
-            raise _Partial(records) from None
-    return records
-
-
-class _Partial(KeyboardInterrupt):
-    def __init__(self, records: list[dict[str, Any]]) -> None:
-        super().__init__()
-        self.records = records
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_ignore_sigint)
+    clean = False
+    try:
+        futures = {pool.submit(_run_bin_job, job): job for job in jobs}
+        for f in as_completed(futures):
+            job = futures[f]
+            recs = f.result()
+            if journal is not None:
+                journal.start(job.spec.strategy, job.index)
+                for rec in recs:
+                    journal.record(rec)
+                journal.finish(job.spec.strategy, job.index)
+            records.extend(recs)
+            bar.update(job.n_trials)
+        clean = True
+    finally:
+        if clean:
+            pool.shutdown(wait=True)
+        else:
+            # The running bins' records are lost anyway: stop them now, not at their end.
+            procs = list((getattr(pool, "_processes", None) or {}).values())
+            pool.shutdown(wait=False, cancel_futures=True)
+            for proc in procs:
+                proc.terminate()
 
 
 def run_comparison(
@@ -587,12 +629,17 @@ def run_comparison(
     cache: str | Path | None = None,
     workers: int | None = None,
     progress: bool | None = None,
+    journal: Journal | None = None,
 ) -> dict[str, CampaignResult]:
     """Run ``spec`` once per strategy on the same bins (same seeds), side by side."""
     out: dict[str, CampaignResult] = {}
     for s in strategies:
         res = run_campaign(
-            replace(spec, strategy=s), cache=cache, workers=workers, progress=progress
+            replace(spec, strategy=s),
+            cache=cache,
+            workers=workers,
+            progress=progress,
+            journal=journal,
         )
         out[s] = res
         if res.interrupted:

@@ -20,8 +20,78 @@ from typing import Any
 import numpy as np
 
 from simplehands._atomic import write_text_atomic
+from simplehands.errors import SimpleHandsError
 from simplehands.tasks.binpick import CampaignResult, bin_jobs, run_bin
 from simplehands.tasks.binpick_score import wilson_interval
+
+#: The files a report folder may hold: this module writes them, and nothing else.
+REPORT_FILES = ("report.html", "results.json", "trial.mp4", "journal.jsonl")
+#: The mark of a report this module wrote (a foreign ``report.html`` is never replaced).
+GENERATOR_MARK = '<meta name="generator" content="simplehands binpick">'
+
+
+def check_report_dir(name: str, path: Path) -> Path:
+    """Refuse a report folder that holds anything this module did not write.
+
+    A folder may hold only :data:`REPORT_FILES` (and the hidden temporary files of an
+    atomic write): a ``report.html`` without :data:`GENERATOR_MARK`, a
+    ``results.json`` that is not a campaign's, any other file, or grasp-table parts
+    (a table folder must hold only its parts) are refused, so that no one's files are
+    overwritten. Whether it can be written is checked by the CLI before any work.
+
+    Raises
+    ------
+    SimpleHandsError
+        Naming the folder and the file.
+    """
+    if not path.exists():
+        return path
+    if not path.is_dir():
+        raise SimpleHandsError(f"{name}={str(path)!r} exists and is not a folder")
+    try:
+        entries = sorted(path.iterdir())
+    except OSError as exc:
+        raise SimpleHandsError(f"{name}={str(path)!r} cannot be listed ({exc.strerror})") from None
+    for entry in entries:
+        if entry.name.startswith("part-") and entry.name.endswith(".parquet"):
+            raise SimpleHandsError(
+                f"{name}={str(path)!r} is a grasp-table folder; a report there would make "
+                "the table unreadable (choose another folder)"
+            )
+    for entry in entries:
+        if entry.name.startswith(".") and ".tmp" in entry.name:
+            continue  # a temporary file left by a killed atomic write
+        if entry.name not in REPORT_FILES or not entry.is_file():
+            raise SimpleHandsError(
+                f"{name}={str(path)!r} holds {entry.name!r}, which is not a file of a "
+                "simplehands report; refusing to write there (choose an empty or new folder)"
+            )
+        if entry.name in ("report.html", "results.json") and not _ours(entry):
+            raise SimpleHandsError(
+                f"{name}={str(path)!r} holds a {entry.name} that simplehands did not write; "
+                "refusing to overwrite it (choose another folder)"
+            )
+    return path
+
+
+def _ours(path: Path) -> bool:
+    try:
+        with open(path, encoding="utf-8") as fh:
+            head = fh.read(4096) if path.suffix == ".html" else fh.read()
+    except (OSError, UnicodeDecodeError):
+        return False
+    if path.suffix == ".html":
+        return GENERATOR_MARK in head
+    try:
+        doc = json.loads(head)
+    except ValueError:
+        return False
+    return (
+        isinstance(doc, dict)
+        and bool(doc)
+        and all(isinstance(v, dict) and "records" in v and "spec" in v for v in doc.values())
+    )
+
 
 #: Columns of the results table: (summary key, heading, format).
 TABLE_COLUMNS = (
@@ -158,7 +228,9 @@ def write_report(
         table_html += "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>"
     table_html += "</table>"
     body = [
-        "<!doctype html><html><head><meta charset='utf-8'><title>simplehands bin picking</title>",
+        "<!doctype html><html><head><meta charset='utf-8'>",
+        GENERATOR_MARK,
+        "<title>simplehands bin picking</title>",
         "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}"
         "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px;"
         "text-align:right}th{background:#eee}</style></head><body>",
