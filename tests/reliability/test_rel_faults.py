@@ -1,0 +1,363 @@
+"""The ten data-loss faults of issue 15, each a test: nothing lost, one line on stderr.
+
+Campaign outcomes are chaotic (they differ across CPUs), so nothing here asserts a
+result: only that every finished record is saved once, that a refused run leaves no
+work behind, and that what a user sees is one line.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import stat
+import subprocess
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+from relhelp import (
+    CAMPAIGN,
+    env,
+    journal_records,
+    run_cli,
+    start_cli,
+    stderr_lines,
+    wait_for,
+)
+
+from simplehands.cli.main import main
+from simplehands.tables.storage import load
+
+#: A tiny bin table may hold no single-object grasp on some CPU: the localizer then warns.
+pytestmark = pytest.mark.filterwarnings(
+    "ignore:the table holds no single-object grasp:simplehands.errors.SimpleHandsWarning"
+)
+
+
+def cli(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    """Run the CLI in this process; (exit code, stdout, stderr)."""
+    with pytest.raises(SystemExit) as exc:
+        main(list(argv))
+    out, err = capsys.readouterr()
+    code = exc.value.code
+    return (code if isinstance(code, int) else 1), out, err
+
+
+def one_error_line(err: str, *needles: str) -> None:
+    lines = stderr_lines(err)
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    assert lines[0].startswith("simplehands: error: "), lines
+    for needle in needles:
+        assert needle in lines[0], (needle, lines[0])
+
+
+# ------------------------------------------------------ 1. two builds, one folder
+def test_a_second_writer_is_refused_naming_the_holder(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from simplehands.tables.storage import exclusive_out_dir
+
+    out = tmp_path / "t"
+    with exclusive_out_dir(out):
+        code, _, err = cli(capsys, "table", "build", "--out", str(out), "--samples", "10",
+                           "--object", "sphere", "--workers", "0", "--quiet")  # fmt: skip
+    assert code == 2
+    one_error_line(err, f"--out='{out}'", "another build", f"pid {os.getpid()}")
+    assert not out.exists() or not any(out.iterdir())  # nothing was written
+
+
+def test_two_concurrent_builds_of_different_specs_leave_one_table(tmp_path: Path) -> None:
+    out = tmp_path / "t"
+    args = ("table", "build", "--out", str(out), "--samples", "10", "--chunk-size", "2",
+            "--object", "sphere", "--workers", "0", "--quiet")  # fmt: skip
+    procs = [start_cli(*args, "--seed", str(seed), cwd=tmp_path) for seed in (1, 2)]
+    done = [(p.wait(timeout=300), p.communicate()) for p in procs]
+    codes = sorted(rc for rc, _ in done)
+    assert codes == [0, 2], done
+    refused = next(err for rc, (_, err) in done if rc == 2)
+    one_error_line(refused, f"--out='{out}'")
+    table, spec = load(out)  # every part of one spec, all of them
+    assert table.num_rows == 10 and spec.seed in (1, 2)
+    assert table.column("sample_id").to_pylist() == list(range(10))
+
+
+# --------------------------------------------------------- 2. a flipped byte
+def flip_page_byte(part: Path) -> None:
+    """Flip the last byte of the largest column chunk (always page data)."""
+    meta = pq.ParquetFile(part).metadata
+    cols = [meta.row_group(0).column(i) for i in range(meta.num_columns)]
+    col = max(cols, key=lambda c: c.total_compressed_size)
+    start = col.dictionary_page_offset or col.data_page_offset
+    pos = start + col.total_compressed_size - 1
+    data = bytearray(part.read_bytes())
+    data[pos] ^= 0xFF
+    part.write_bytes(bytes(data))
+
+
+@pytest.mark.parametrize("command", ["info", "fit", "resume"])
+def test_a_flipped_byte_is_an_error_for_every_reader(
+    sphere_table: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], command: str
+) -> None:
+    table = tmp_path / "t"
+    shutil.copytree(sphere_table, table)
+    flip_page_byte(table / "part-000001.parquet")
+    argv = {
+        "info": ("table", "info", str(table), "--json"),
+        "fit": ("localize", "fit", str(table), "--out", str(tmp_path / "m.npz")),
+        "resume": ("table", "build", "--out", str(table), "--samples", "10", "--chunk-size",
+                   "5", "--object", "sphere", "--workers", "0", "--resume", "--quiet"),
+    }[command]  # fmt: skip
+    code, _, err = cli(capsys, *argv)
+    assert code == 2
+    one_error_line(err, "part-000001.parquet", "corrupt")
+    assert not (tmp_path / "m.npz").exists()
+
+
+# ------------------------------------- 3. foreign, duplicate and metadata-less parts
+def foreign_part(sphere_table: Path, tmp_path: Path) -> Path:
+    """A part of another spec (seed 9) in place of chunk 1."""
+    from simplehands.tables.build import build_table
+    from simplehands.tables.spec import TableSpec
+
+    other = tmp_path / "other"
+    spec = TableSpec().with_overrides(objects="sphere", samples=10, chunk_size=5, seed=9)
+    build_table(spec, other, workers=0, progress=False)
+    return other / "part-000001.parquet"
+
+
+@pytest.mark.parametrize("fault", ["foreign", "duplicate", "no-metadata"])
+@pytest.mark.parametrize("command", ["info", "fit"])
+def test_every_part_is_checked_not_only_the_first(
+    sphere_table: Path,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    fault: str,
+    command: str,
+) -> None:
+    table = tmp_path / "t"
+    shutil.copytree(sphere_table, table)
+    target = table / "part-000001.parquet"
+    if fault == "foreign":
+        shutil.copy(foreign_part(sphere_table, tmp_path), target)
+        needle = "another table"
+    elif fault == "duplicate":
+        shutil.copy(table / "part-000000.parquet", target)
+        needle = "duplicate"
+    else:
+        t = pq.read_table(target)
+        pq.write_table(t.replace_schema_metadata(None), target)
+        needle = "no metadata"
+    argv = {
+        "info": ("table", "info", str(table), "--json"),
+        "fit": ("localize", "fit", str(table), "--out", str(tmp_path / "m.npz")),
+    }[command]
+    code, out, err = cli(capsys, *argv)
+    assert code == 2 and out == ""
+    one_error_line(err, "part-000001.parquet", needle)
+
+
+# ------------------------------------------------------------ 4-6. signals
+def campaign(tmp_path: Path, cache: Path, *extra: str) -> tuple[subprocess.Popen[str], Path]:
+    report = tmp_path / "rep"
+    proc = start_cli(
+        "binpick", *CAMPAIGN, "--trials", "40", "--cache", str(cache), "--report", str(report),
+        "--no-video", "--json", *extra, cwd=tmp_path,
+    )  # fmt: skip
+    return proc, report
+
+
+def saved_once(report: Path, journaled: int) -> list[dict[str, object]]:
+    """The saved records: each (strategy, trial, attempt) once, none fewer than journaled."""
+    doc = json.loads((report / "results.json").read_text())
+    (res,) = doc.values()
+    records = res["records"]
+    keys = Counter((r["strategy"], r["trial"], r["attempt"]) for r in records)
+    assert max(keys.values()) == 1, "a record saved twice"
+    assert len(records) >= journaled >= 1
+    assert res["attempts"] == len(records)  # the summary counts each record once
+    assert journal_records(report / "journal.jsonl") == len(records)
+    return list(records)
+
+
+def interrupted_line(err: str, code: int, proc: subprocess.Popen[str]) -> None:
+    assert proc.returncode == code, err
+    assert "Traceback" not in err
+    lines = [ln for ln in stderr_lines(err) if "warning:" not in ln]
+    assert len(lines) == 1, err
+    assert lines[0].startswith("simplehands: interrupted: ") and "--resume" in lines[0]
+
+
+def test_ctrl_c_with_two_workers_saves_each_record_once(
+    campaign_cache: Path, tmp_path: Path
+) -> None:
+    proc, report = campaign(tmp_path, campaign_cache, "--workers", "2")
+    wait_for(lambda: journal_records(report / "journal.jsonl") >= 2, proc, 300)
+    journaled = journal_records(report / "journal.jsonl")
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    interrupted_line(err, 130, proc)
+    saved_once(report, journaled)
+
+
+@pytest.mark.parametrize(
+    ("signals", "code"),
+    [((signal.SIGINT, signal.SIGINT), 130), ((signal.SIGTERM,), 143)],
+    ids=["sigint-twice", "sigterm"],
+)
+def test_a_second_ctrl_c_or_sigterm_still_saves_everything(
+    campaign_cache: Path, tmp_path: Path, signals: tuple[int, ...], code: int
+) -> None:
+    proc, report = campaign(tmp_path, campaign_cache, "--workers", "0")
+    wait_for(lambda: journal_records(report / "journal.jsonl") >= 2, proc, 300)
+    journaled = journal_records(report / "journal.jsonl")
+    for s in signals:
+        proc.send_signal(s)
+        time.sleep(0.2)
+    _, err = proc.communicate(timeout=120)
+    interrupted_line(err, code, proc)
+    saved_once(report, journaled)
+
+
+def test_kill_9_loses_nothing_and_resume_finishes_the_campaign(
+    campaign_cache: Path, tmp_path: Path
+) -> None:
+    proc, report = campaign(tmp_path, campaign_cache, "--workers", "0", "--trials", "4")
+    wait_for(lambda: journal_records(report / "journal.jsonl") >= 2, proc, 300)
+    proc.kill()
+    proc.communicate()
+    survived = journal_records(report / "journal.jsonl")
+    assert survived >= 2
+    done = run_cli(
+        "binpick", *CAMPAIGN, "--trials", "4", "--cache", str(campaign_cache), "--report",
+        str(report), "--no-video", "--json", "--workers", "0", "--resume", cwd=tmp_path,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    (res,) = json.loads((report / "results.json").read_text()).values()
+    keys = Counter((r["trial"], r["attempt"]) for r in res["records"])
+    assert max(keys.values()) == 1
+    assert {t for t, _ in keys} == set(range(4))  # every trial, each once
+    assert not (report / "journal.jsonl").exists()  # all of it is in results.json
+
+
+# ------------------------------------------------------- 7-8. report preflight
+def test_an_unwritable_report_folder_is_refused_before_the_first_grasp(tmp_path: Path) -> None:
+    blocker = tmp_path / "a-file"
+    blocker.write_text("x")
+    cache = tmp_path / "cache"
+    t0 = time.monotonic()
+    done = run_cli(
+        "binpick", *CAMPAIGN, "--trials", "2", "--cache", str(cache), "--report",
+        str(blocker / "rep"), cwd=tmp_path,
+    )  # fmt: skip
+    assert done.returncode == 2
+    one_error_line(done.stderr, "--report=", "not writable")
+    assert not cache.exists() or not any(cache.iterdir())  # no table built, no grasp
+    assert time.monotonic() - t0 < 60
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into a read-only folder")
+def test_a_read_only_report_folder_is_refused(tmp_path: Path) -> None:
+    parent = tmp_path / "ro"
+    parent.mkdir()
+    parent.chmod(stat.S_IRUSR | stat.S_IXUSR)
+    try:
+        done = run_cli("binpick", *CAMPAIGN, "--trials", "2", "--cache", str(tmp_path / "c"),
+                       "--report", str(parent / "rep"), cwd=tmp_path)  # fmt: skip
+    finally:
+        parent.chmod(stat.S_IRWXU)
+    assert done.returncode == 2
+    one_error_line(done.stderr, "--report=", "not writable")
+
+
+def test_a_foreign_report_html_is_never_overwritten(tmp_path: Path) -> None:
+    rep = tmp_path / "rep"
+    rep.mkdir()
+    mine = "<html><body>my own report</body></html>"
+    (rep / "report.html").write_text(mine)
+    done = run_cli("binpick", *CAMPAIGN, "--trials", "2", "--cache", str(tmp_path / "c"),
+                   "--report", str(rep), cwd=tmp_path)  # fmt: skip
+    assert done.returncode == 2
+    one_error_line(done.stderr, "--report=", "report.html", "did not write")
+    assert (rep / "report.html").read_text() == mine
+    assert not (tmp_path / "c").exists()
+
+
+def test_a_report_into_a_table_folder_is_refused(sphere_table: Path, tmp_path: Path) -> None:
+    table = tmp_path / "t"
+    shutil.copytree(sphere_table, table)
+    done = run_cli("binpick", *CAMPAIGN, "--trials", "2", "--cache", str(tmp_path / "c"),
+                   "--report", str(table), cwd=tmp_path)  # fmt: skip
+    assert done.returncode == 2
+    one_error_line(done.stderr, "--report=", "grasp-table folder")
+    assert sorted(p.name for p in table.iterdir()) == ["part-000000.parquet", "part-000001.parquet"]
+    load(table)  # still readable
+
+
+# ------------------------------------------------------------------ 9. umask
+@pytest.mark.parametrize(("umask", "mode"), [(0o022, 0o644), (0o027, 0o640), (0o002, 0o664)])
+def test_written_files_honour_the_umask(tmp_path: Path, umask: int, mode: int) -> None:
+    from simplehands._atomic import save_figure_atomic, write_text_atomic
+
+    old = os.umask(umask)
+    try:
+        text = write_text_atomic(tmp_path / "a.json", "{}")
+        import matplotlib.pyplot as plt
+
+        fig = plt.figure()
+        png = save_figure_atomic(fig, tmp_path / "b.png")
+        plt.close(fig)
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(text.stat().st_mode) == mode
+    assert stat.S_IMODE(png.stat().st_mode) == mode
+
+
+def test_a_saved_model_is_readable_by_the_group_under_umask_022(
+    sphere_table: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    old = os.umask(0o022)
+    try:
+        code, _, err = cli(capsys, "localize", "fit", str(sphere_table), "--out",
+                           str(tmp_path / "m.npz"))  # fmt: skip
+    finally:
+        os.umask(old)
+    assert code == 0, err
+    assert stat.S_IMODE((tmp_path / "m.npz").stat().st_mode) == 0o644
+
+
+# ------------------------------------------------------------ 10. MuJoCo's log
+UNSTABLE = """
+import numpy as np, mujoco
+import simplehands.sim  # sets MuJoCo up as every simulation does
+m = mujoco.MjModel.from_xml_string(
+    '<mujoco><worldbody><body><freejoint/><geom size="0.1"/></body></worldbody></mujoco>')
+d = mujoco.MjData(m)
+d.qvel[:] = 1e30  # MuJoCo warns: huge value in QVEL
+mujoco.mj_step(m, d)
+assert d.warning[mujoco.mjtWarning.mjWARN_BADQVEL].number == 1
+"""
+
+
+def test_mujoco_writes_no_log_in_the_current_folder(tmp_path: Path) -> None:
+    done = subprocess.run([sys.executable, "-c", UNSTABLE], cwd=tmp_path, env=env(),
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert list(tmp_path.iterdir()) == []
+    assert "QVEL" not in done.stdout + done.stderr
+
+
+def test_mujoco_log_goes_where_asked(tmp_path: Path) -> None:
+    log = tmp_path / "logs" / "mujoco.txt"
+    log.parent.mkdir()
+    e = env() | {"SIMPLEHANDS_MUJOCO_LOG": str(log)}
+    done = subprocess.run([sys.executable, "-c", UNSTABLE], cwd=tmp_path, env=e,
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "Nan, Inf or huge value in QVEL" in log.read_text()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["logs"]
