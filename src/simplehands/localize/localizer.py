@@ -42,7 +42,7 @@ from simplehands.localize.poses import canonical_quats, mean_class_poses, within
 
 #: Count classes: 0, 1, and 2 meaning "two or more".
 COUNT_CLASSES = (0, 1, 2)
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: a content digest, checked on load
 
 
 @dataclass(frozen=True, slots=True)
@@ -484,62 +484,82 @@ class Localizer:
 
     # ------------------------------------------------------------ persistence
     def save(self, path: str | Path) -> Path:
-        """Save as one ``.npz`` of arrays plus JSON settings (no pickle)."""
+        """Save as one ``.npz`` of arrays plus JSON settings (no pickle) and a digest.
+
+        See :mod:`~simplehands.localize.model_file` for what :meth:`load` checks.
+        """
+        from simplehands.localize.model_file import digest_array
+
         fit = self._fitted
         settings = {
             "format_version": FORMAT_VERSION,
             "settings": asdict(self.settings),
             "meta": self.meta,
         }
+        arrays = {
+            "features": fit.features,
+            "counts": fit.counts,
+            "classes": fit.classes,
+            "poses": fit.poses,
+            "representatives": fit.representatives,
+            "count_map_x": fit.count_map.x,
+            "count_map_y": fit.count_map.y,
+            "accept_map_x": fit.accept_map.x,
+            "accept_map_y": fit.accept_map.y,
+            "load_unit": np.array([fit.load_unit]),
+            "settings_json": np.frombuffer(json.dumps(settings).encode(), dtype=np.uint8),
+        }
+        arrays = {k: np.ascontiguousarray(v) for k, v in arrays.items()}
         final = Path(path)
         with atomic_path(final) as tmp, open(tmp, "wb") as fh:
-            np.savez_compressed(
-                fh,
-                features=fit.features,
-                counts=fit.counts,
-                classes=fit.classes,
-                poses=fit.poses,
-                representatives=fit.representatives,
-                count_map_x=fit.count_map.x,
-                count_map_y=fit.count_map.y,
-                accept_map_x=fit.accept_map.x,
-                accept_map_y=fit.accept_map.y,
-                load_unit=np.array([fit.load_unit]),
-                settings_json=np.frombuffer(json.dumps(settings).encode(), dtype=np.uint8),
-            )
+            np.savez_compressed(fh, digest=digest_array(arrays), **arrays)
         return final
 
     @classmethod
     def load(cls, path: str | Path, symmetry_from_meta: Any) -> Localizer:
-        """Load a saved model; ``symmetry_from_meta(meta)`` rebuilds the symmetry group."""
+        """Load a saved model; ``symmetry_from_meta(meta)`` rebuilds the symmetry group.
+
+        Raises
+        ------
+        SimpleHandsError
+            One line naming the file and the fault, for a file that is not an intact
+            model of this format (see :func:`~simplehands.localize.model_file.read_model_file`).
+        """
+        from simplehands.localize.model_file import read_model_file
+
         p = Path(path)
-        try:
-            with np.load(p, allow_pickle=False) as data:
-                arrays = {k: data[k] for k in data.files}
-        except (OSError, ValueError) as exc:
-            raise SimpleHandsError(f"model={str(p)!r} is not a simplehands model: {exc}") from None
-        if "settings_json" not in arrays:
-            raise SimpleHandsError(f"model={str(p)!r} is not a simplehands model")
-        doc = json.loads(arrays["settings_json"].tobytes().decode())
+        arrays, doc = read_model_file(p)
         if doc.get("format_version") != FORMAT_VERSION:
             raise SimpleHandsError(
-                f"model={str(p)!r} has format {doc.get('format_version')}, expected "
-                f"{FORMAT_VERSION}"
+                f"model={str(p)!r} has format {doc.get('format_version')!r}, expected "
+                f"{FORMAT_VERSION} (refit it with 'localize fit')"
             )
         meta = doc["meta"]
-        model = cls(LocalizerSettings(**doc["settings"]), symmetry_from_meta(meta), meta)
-        X, counts, classes = arrays["features"], arrays["counts"], arrays["classes"]
+        try:
+            settings = LocalizerSettings(**doc["settings"])
+            symmetry = symmetry_from_meta(meta)
+        except (TypeError, KeyError, ValueError) as exc:
+            lines = str(exc).strip().splitlines()
+            raise SimpleHandsError(
+                f"model={str(p)!r} is not a valid simplehands model: bad settings or meta "
+                f"({lines[0] if lines else type(exc).__name__})"
+            ) from None
+        model = cls(settings, symmetry, meta)
+        X = arrays["features"].astype(np.float64)
+        counts = arrays["counts"].astype(np.int64)
+        classes = arrays["classes"].astype(np.int64)
+        poses = arrays["poses"].astype(np.float64)
         model._fit = _Fitted(
             features=X,
             counts=counts,
             classes=classes,
-            poses=arrays["poses"],
-            canonical=canonical_quats(arrays["poses"], model.symmetry),
-            representatives=arrays["representatives"],
+            poses=poses,
+            canonical=canonical_quats(poses, model.symmetry),
+            representatives=arrays["representatives"].astype(np.float64),
             count_map=ConfidenceMap(arrays["count_map_x"], arrays["count_map_y"]),
             accept_map=ConfidenceMap(arrays["accept_map_x"], arrays["accept_map_y"]),
             trees=model._trees(X, counts, classes, np.arange(X.shape[0])),
-            load_unit=float(arrays["load_unit"][0]) if "load_unit" in arrays else 1.0,
+            load_unit=float(arrays["load_unit"][0]),
         )
         return model
 
