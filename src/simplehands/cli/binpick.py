@@ -10,6 +10,7 @@ from typing import Any
 
 import click
 
+from simplehands.cli.guard import FRICTION, SEED, WORKERS, FiniteFloat
 from simplehands.cli.output import emit, json_option
 
 #: Summary keys that ``--json`` gives for every strategy.
@@ -41,19 +42,27 @@ JSON_KEYS = (
     default=None,
     help="Run several strategies on the same bins: 'all' or e.g. 'plain,shake,sweep'.",
 )
-@click.option("--trials", type=int, default=50, show_default=True, help="Parts to pick.")
-@click.option("--attempts", type=int, default=5, show_default=True, help="Attempt budget a trial.")
-@click.option("--seed", type=int, default=1, show_default=True, help="Seed of bins and choices.")
+@click.option(
+    "--trials", type=click.IntRange(1, 10**6), default=50, show_default=True, help="Parts to pick."
+)
+@click.option(
+    "--attempts",
+    type=click.IntRange(1, 1000),
+    default=5,
+    show_default=True,
+    help="Attempt budget a trial.",
+)
+@click.option("--seed", type=SEED, default=1, show_default=True, help="Seed of bins and choices.")
 @click.option(
     "--table-samples",
-    type=int,
+    type=click.IntRange(10, 10**7),
     default=300,
     show_default=True,
     help="Bin grasps in each strategy's training table.",
 )
 @click.option(
     "--picks-per-bin",
-    type=int,
+    type=click.IntRange(0, 10**4),
     default=None,
     help="Trials a bin serves before a fresh one (default: half its parts; 0: until empty).",
 )
@@ -68,9 +77,15 @@ JSON_KEYS = (
     is_flag=True,
     help="Localize from the encoders and actuator only, not the wrist load.",
 )
-@click.option("--threshold", type=float, default=0.9, show_default=True, help="Accept threshold.")
-@click.option("--friction", type=float, default=None, help="Contact friction (scene default).")
-@click.option("--workers", type=int, default=None, help="Worker processes (default: none).")
+@click.option(
+    "--threshold",
+    type=FiniteFloat(0.0, 1.0),
+    default=0.9,
+    show_default=True,
+    help="Accept threshold.",
+)
+@click.option("--friction", type=FRICTION, default=None, help="Contact friction (scene default).")
+@click.option("--workers", type=WORKERS, default=None, help="Worker processes (default: none).")
 @click.option(
     "--cache",
     type=click.Path(file_okay=False, path_type=Path),

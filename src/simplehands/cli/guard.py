@@ -1,4 +1,8 @@
-"""The CLI's guarded boundary: destinations checked before any work, files read safely.
+"""The CLI's guarded boundary: typed bounded options, destinations, files read safely.
+
+Options are parsed by the types here (:class:`FiniteFloat`, :data:`SEED`, ...), so a
+NaN, an infinity, a negative seed or a count beyond any sensible run is a usage error
+(one line, exit 2) before any work.
 
 Every command checks its destinations (``--out``, ``--report``, ``--video``,
 ``--frames``, ``--plot``, ``--cache``) here before the first grasp, so that a run is
@@ -9,9 +13,13 @@ through :func:`read_text`, which turns ``OSError`` and ``UnicodeDecodeError`` in
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 from pathlib import Path
+from typing import Any
+
+import click
 
 from simplehands.errors import SimpleHandsError
 
@@ -94,3 +102,71 @@ def read_text(name: str, path: Path, *, limit: int = 16 * 2**20) -> str:
         raise SimpleHandsError(
             f"{name}={str(path)!r} is not UTF-8 text (byte {exc.start})"
         ) from None
+
+
+class FiniteFloat(click.ParamType):
+    """A float option that must be finite and inside ``[low, high]`` (bounds optional).
+
+    ``click.FloatRange`` lets NaN through (every comparison with NaN is false), so
+    the CLI's numbers are parsed by this type instead: a bad value is a usage error,
+    one line naming the option, the value and what is allowed, before any work.
+    """
+
+    name = "number"
+
+    def __init__(
+        self,
+        low: float | None = None,
+        high: float | None = None,
+        *,
+        low_open: bool = False,
+        high_open: bool = False,
+        unit: str = "",
+    ) -> None:
+        self.low, self.high = low, high
+        self.low_open, self.high_open = low_open, high_open
+        self.unit = unit
+
+    def allowed(self) -> str:
+        lo = "-inf" if self.low is None else f"{self.low:g}"
+        hi = "inf" if self.high is None else f"{self.high:g}"
+        left = "(" if self.low_open or self.low is None else "["
+        right = ")" if self.high_open or self.high is None else "]"
+        unit = f" {self.unit}" if self.unit else ""
+        return f"a finite number in {left}{lo}, {hi}{right}{unit}"
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
+        if isinstance(value, float) and math.isfinite(value):
+            v = value
+        else:
+            try:
+                v = float(value)
+            except (TypeError, ValueError):
+                self.fail(f"{value!r} is not a number; expected {self.allowed()}", param, ctx)
+        bad = not math.isfinite(v)
+        if self.low is not None:
+            bad |= v <= self.low if self.low_open else v < self.low
+        if self.high is not None:
+            bad |= v >= self.high if self.high_open else v > self.high
+        if bad:
+            self.fail(f"{value!r} is out of range; expected {self.allowed()}", param, ctx)
+        return v
+
+
+#: Seeds: numpy takes any integer >= 0; 2**63 - 1 keeps them exact in JSON and Parquet.
+SEED = click.IntRange(0, 2**63 - 1)
+#: Worker processes: beyond a few hundred a local pool only thrashes.
+WORKERS = click.IntRange(0, 512)
+#: Friction coefficients (MuJoCo's sliding friction; rubber on rubber is about 1-2).
+FRICTION = FiniteFloat(0.0, 10.0)
+
+
+def read_toml(name: str, path: Path) -> dict[str, Any]:
+    """Parse a TOML file; unreadable, non-UTF-8 or malformed files are one line."""
+    import tomllib
+
+    text = read_text(name, path)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SimpleHandsError(f"{name}={str(path)!r} is not valid TOML ({exc})") from None

@@ -2,34 +2,40 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
 import click
 
+from simplehands.cli.guard import SEED, FiniteFloat
 from simplehands.cli.output import emit, json_option
 
 settings_options = [
     click.option(
-        "--neighbors", type=int, default=15, show_default=True, help="Neighbours that vote."
+        "--neighbors",
+        type=click.IntRange(1, 1000),
+        default=15,
+        show_default=True,
+        help="Neighbours that vote.",
     ),
     click.option(
         "--threshold",
-        type=float,
+        type=FiniteFloat(0.0, 1.0),
         default=0.9,
         show_default=True,
         help="Accept when the calibrated confidence is at least this.",
     ),
     click.option(
         "--position-tol",
-        type=float,
+        type=FiniteFloat(0.0, 1.0, low_open=True, unit="m"),
         default=0.003,
         show_default=True,
         help="Pose-class tolerance on position, m.",
     ),
     click.option(
         "--angle-tol",
-        type=float,
+        type=FiniteFloat(0.0, 180.0, low_open=True, unit="deg"),
         default=10.0,
         show_default=True,
         help="Pose-class tolerance on orientation, degrees.",
@@ -41,7 +47,7 @@ settings_options = [
     ),
     click.option(
         "--min-class-size",
-        type=int,
+        type=click.IntRange(1, 10**6),
         default=5,
         show_default=True,
         help="Smallest pose class, in single-object grasps.",
@@ -93,10 +99,12 @@ def _with(options: list[Any]) -> Any:
 @json_option
 def fit(table_dir: Path, out_file: Path, as_json: bool, **settings: Any) -> None:
     """Fit a localizer on the grasp table in TABLE_DIR and save it to OUT."""
+    from simplehands.cli.guard import writable_file
     from simplehands.localize.from_table import fit_table
     from simplehands.tables.storage import load
 
     st = _settings(**settings)  # validated before any work
+    writable_file("--out", out_file)
     table, spec = load(table_dir)
     model = fit_table(table, spec, st)
     model.save(out_file)
@@ -120,13 +128,17 @@ def fit(table_dir: Path, out_file: Path, as_json: bool, **settings: Any) -> None
 @click.argument("model_file", type=click.Path(path_type=Path))
 @click.option(
     "--encoders",
-    type=float,
+    type=FiniteFloat(unit="rad"),
     multiple=True,
     required=True,
     help="Encoder values, rad (repeat, or give them after the option).",
 )
-@click.option("--actuator", type=float, default=None, help="Actuator coordinate, rad.")
-@click.option("--load", type=float, default=None, help="Wrist load after the withdraw, N.")
+@click.option(
+    "--actuator", type=FiniteFloat(unit="rad"), default=None, help="Actuator coordinate, rad."
+)
+@click.option(
+    "--load", type=FiniteFloat(unit="N"), default=None, help="Wrist load after the withdraw, N."
+)
 @json_option
 def predict(
     model_file: Path,
@@ -170,19 +182,19 @@ def predict(
 @_with(settings_options)
 @click.option(
     "--noise",
-    type=float,
+    type=FiniteFloat(0.0, math.pi, unit="rad"),
     default=0.0,
     show_default=True,
     help="Encoder noise std on the test table, rad.",
 )
 @click.option(
     "--resolution",
-    type=float,
+    type=FiniteFloat(0.0, math.pi, unit="rad"),
     default=0.0,
     show_default=True,
     help="Encoder quantization step on the test table, rad.",
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the noise.")
+@click.option("--seed", type=SEED, default=0, show_default=True, help="Seed of the noise.")
 @click.option(
     "--plot",
     "plot_dir",
@@ -212,6 +224,10 @@ def eval_(
     check_nonnegative("--noise", noise)
     check_nonnegative("--resolution", resolution)
     st = _settings(**settings)
+    if plot_dir is not None:
+        from simplehands.cli.guard import writable_dir
+
+        writable_dir("--plot", plot_dir)
     train, spec = load(train_dir)
     test, _ = load(test_dir)
     model = fit_table(train, spec, st)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable
 from pathlib import Path
@@ -9,8 +10,12 @@ from typing import Any
 
 import click
 
+from simplehands.cli.guard import FRICTION, SEED, FiniteFloat
 from simplehands.cli.output import emit, json_option
 from simplehands.errors import SimpleHandsError
+
+#: Object sizes: the hand spans about 10 cm; half a metre is far beyond any grasp.
+LENGTH = FiniteFloat(0.0, 0.5, low_open=True, unit="m")
 
 
 def _hand_options(f: Callable[..., Any]) -> Callable[..., Any]:
@@ -23,14 +28,14 @@ def _hand_options(f: Callable[..., Any]) -> Callable[..., Any]:
         ),
         click.option(
             "--finger-offset",
-            type=float,
+            type=FiniteFloat(-math.pi, math.pi, unit="rad"),
             default=None,
             help="theta_0 of the finger springs for three-spring, rad [default: pi/2].",
         ),
-        click.option("--friction", type=float, default=None, help="Hand friction [default: 0]."),
+        click.option("--friction", type=FRICTION, default=None, help="Hand friction [default: 0]."),
         click.option(
             "--scene-friction",
-            type=float,
+            type=FRICTION,
             default=0.0,
             show_default=True,
             help="Friction of the objects, table and bin.",
@@ -41,7 +46,7 @@ def _hand_options(f: Callable[..., Any]) -> Callable[..., Any]:
             default=None,
             help="TOML file with a [hand] table (SimpleHandSpec fields); flags override it.",
         ),
-        click.option("--seed", type=int, default=0, show_default=True, help="Random seed."),
+        click.option("--seed", type=SEED, default=0, show_default=True, help="Random seed."),
     ]
     for opt in reversed(options):
         f = opt(f)
@@ -57,12 +62,17 @@ def _object_options(f: Callable[..., Any]) -> Callable[..., Any]:
             show_default=True,
             help="Catalog name: sphere, cylinder, box, capsule, prism345, prism:..., mesh:PATH.",
         ),
-        click.option("--radius", type=float, default=None, help="Object radius, m."),
-        click.option("--length", type=float, default=None, help="Object length, m."),
-        click.option("--density", type=float, default=None, help="Object density, kg/m^3."),
+        click.option("--radius", type=LENGTH, default=None, help="Object radius, m."),
+        click.option("--length", type=LENGTH, default=None, help="Object length, m."),
+        click.option(
+            "--density",
+            type=FiniteFloat(0.0, 1e5, low_open=True, unit="kg/m^3"),
+            default=None,
+            help="Object density, kg/m^3.",
+        ),
         click.option(
             "--offset-xy",
-            type=(float, float),
+            type=(FiniteFloat(-0.5, 0.5, unit="m"), FiniteFloat(-0.5, 0.5, unit="m")),
             default=(0.0, 0.0),
             show_default=True,
             help="Object offset from the hand axis (palm: on the palm), m.",
@@ -92,9 +102,7 @@ def _media_options(f: Callable[..., Any]) -> Callable[..., Any]:
 def _hand(kw: dict[str, Any]) -> Any:
     from simplehands.hands import SimpleHandSpec
 
-    base = (
-        SimpleHandSpec() if kw["hand_file"] is None else SimpleHandSpec.from_toml(kw["hand_file"])
-    )
+    base = SimpleHandSpec() if kw["hand_file"] is None else _hand_file(kw["hand_file"])
     data = base.to_dict()
     # Flags given on the command line override the hand file; absent ones do not.
     for flag, field in (
@@ -105,6 +113,15 @@ def _hand(kw: dict[str, Any]) -> Any:
         if kw[flag] is not None:
             data[field] = kw[flag]
     return SimpleHandSpec.from_dict(data)
+
+
+def _hand_file(path: Path) -> Any:
+    """The hand of a TOML file; an unreadable or malformed file is one line."""
+    from simplehands.cli.guard import read_toml
+    from simplehands.hands import SimpleHandSpec
+
+    read_toml("--hand-file", path)  # OSError, non-UTF-8 and bad TOML as one line
+    return SimpleHandSpec.from_toml(path)
 
 
 def _single_object(kw: dict[str, Any]) -> Any:
@@ -139,11 +156,14 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     _prepare_gl()
     import numpy as np
 
+    from simplehands.cli.guard import writable_dir, writable_file
     from simplehands.sim import EpisodeSpec, run_grasp
 
-    # Validate before any work: a folder given as the video file fails only at the end.
-    if kw.get("video") is not None and Path(kw["video"]).is_dir():
-        raise SimpleHandsError(f"--video {kw['video']} is a folder, expected a file name")
+    # Validate before any work: a destination that cannot be written fails only at the end.
+    if kw.get("video") is not None:
+        writable_file("--video", Path(kw["video"]))
+    if kw.get("frames_dir") is not None:
+        writable_dir("--frames", Path(kw["frames_dir"]))
     hand = _hand(kw)
     scene = _scene(kw, kind)
     episode = EpisodeSpec(shake=shake, sweep=sweep)
@@ -262,9 +282,11 @@ def _export_scene(kw: dict[str, Any], kind: str) -> tuple[Any, Any]:
 def export(scene_kind: str, out: Path, as_json: bool, **kw: Any) -> None:
     """Write the exact MJCF model an episode with these options runs."""
     from simplehands._atomic import write_text_atomic
+    from simplehands.cli.guard import writable_file
     from simplehands.sim.physics import compile_model
     from simplehands.sim.scene import scene_mjcf
 
+    writable_file("--out", out)
     hand, scene = _export_scene(kw, scene_kind)
     xml = scene_mjcf(hand, scene).xml
     model = compile_model(xml)  # never write a model that does not compile

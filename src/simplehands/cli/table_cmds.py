@@ -6,6 +6,7 @@ from pathlib import Path
 
 import click
 
+from simplehands.cli.guard import FRICTION, SEED, WORKERS, FiniteFloat
 from simplehands.cli.output import emit, json_option
 
 
@@ -20,7 +21,7 @@ from simplehands.cli.output import emit, json_option
 )
 @click.option(
     "--workers",
-    type=int,
+    type=WORKERS,
     default=None,
     help="Local Dask worker processes [default: CPU count]; 0 = in process.",
 )
@@ -30,11 +31,18 @@ from simplehands.cli.output import emit, json_option
 @click.option("--objects", default=None, help="Object counts for bins, e.g. cylinder:10.")
 @click.option("--scene", default=None, help="table, palm or bin.")
 @click.option("--generator", default=None, help="dynamic, kinematic or refine.")
-@click.option("--samples", type=int, default=None, help="Number of grasps.")
-@click.option("--seed", type=int, default=None, help="Root seed.")
-@click.option("--chunk-size", type=int, default=None, help="Samples per part/task.")
-@click.option("--friction", type=float, default=None, help="Friction coefficient.")
-@click.option("--radius", type=float, default=None, help="Object radius override, m.")
+@click.option("--samples", type=click.IntRange(1, 10**8), default=None, help="Number of grasps.")
+@click.option("--seed", type=SEED, default=None, help="Root seed.")
+@click.option(
+    "--chunk-size", type=click.IntRange(1, 10**6), default=None, help="Samples per part/task."
+)
+@click.option("--friction", type=FRICTION, default=None, help="Friction coefficient.")
+@click.option(
+    "--radius",
+    type=FiniteFloat(0.0, 0.5, low_open=True, unit="m"),
+    default=None,
+    help="Object radius override, m.",
+)
 @click.option("--design", default=None, help="Hand design: default (Sec. 2) or bin (clutter).")
 @click.option("--shake", is_flag=True, help="Shake the bin before each grasp (bin scene).")
 @click.option("--sweep", is_flag=True, help="Sweep the bin before each grasp (bin scene).")
@@ -66,6 +74,10 @@ def build(
     from simplehands.tables.build import build_table
     from simplehands.tables.spec import TableSpec
 
+    if config is not None:
+        from simplehands.cli.guard import read_toml
+
+        read_toml("CONFIG", config)  # OSError, non-UTF-8 and bad TOML as one line
     spec = TableSpec.from_toml(config) if config is not None else TableSpec()
     if object_ is not None and objects is not None:
         raise ParameterError("--object", object_, "either --object or --objects, not both")
@@ -96,6 +108,9 @@ def build(
         friction=friction,
         object_overrides=overrides,
     )
+    from simplehands.cli.guard import writable_dir
+
+    writable_dir("--out", out_dir.parent)  # its lock and staging folder live there
     report = build_table(
         spec,
         out_dir,
@@ -135,7 +150,9 @@ def info(table_dir: Path, as_json: bool) -> None:
 )
 def plot(table_dir: Path, out_file: Path) -> None:
     """Scatter the table in encoder space, coloured by final pose class (Fig. 11b)."""
+    from simplehands.cli.guard import writable_file
     from simplehands.plots.table import plot_table_file
 
+    writable_file("--out", out_file)
     plot_table_file(table_dir, out_file)
     click.echo(f"wrote {out_file}")
