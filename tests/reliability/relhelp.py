@@ -33,6 +33,11 @@ def run_cli(*args: str, cwd: Path, timeout: float = 300) -> subprocess.Completed
 
 
 def start_cli(*args: str, cwd: Path) -> subprocess.Popen[str]:
+    """Start ``simplehands ARGS`` as the leader of its own process group.
+
+    :func:`ctrl_c` then signals the whole group, as a terminal's Ctrl-C does (every
+    worker process gets it too).
+    """
     return subprocess.Popen(
         [SIMPLEHANDS, *args],
         cwd=cwd,
@@ -40,7 +45,13 @@ def start_cli(*args: str, cwd: Path) -> subprocess.Popen[str]:
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        start_new_session=True,
     )
+
+
+def ctrl_c(proc: subprocess.Popen[str]) -> None:
+    """SIGINT to the process group of ``proc``, as a terminal sends it."""
+    os.killpg(proc.pid, signal.SIGINT)
 
 
 def wait_for(cond: Callable[[], bool], proc: subprocess.Popen[str], timeout: float) -> None:

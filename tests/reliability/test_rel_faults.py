@@ -22,6 +22,7 @@ import pyarrow.parquet as pq
 import pytest
 from relhelp import (
     CAMPAIGN,
+    ctrl_c,
     env,
     journal_records,
     run_cli,
@@ -199,7 +200,7 @@ def test_ctrl_c_with_two_workers_saves_each_record_once(
     proc, report = campaign(tmp_path, campaign_cache, "--workers", "2")
     wait_for(lambda: journal_records(report / "journal.jsonl") >= 2, proc, 300)
     journaled = journal_records(report / "journal.jsonl")
-    proc.send_signal(signal.SIGINT)
+    ctrl_c(proc)  # the workers get it too: none may print a traceback
     _, err = proc.communicate(timeout=120)
     interrupted_line(err, 130, proc)
     saved_once(report, journaled)
@@ -217,7 +218,10 @@ def test_a_second_ctrl_c_or_sigterm_still_saves_everything(
     wait_for(lambda: journal_records(report / "journal.jsonl") >= 2, proc, 300)
     journaled = journal_records(report / "journal.jsonl")
     for s in signals:
-        proc.send_signal(s)
+        if s == signal.SIGINT:
+            ctrl_c(proc)
+        else:
+            proc.send_signal(s)
         time.sleep(0.2)
     _, err = proc.communicate(timeout=120)
     interrupted_line(err, code, proc)
@@ -243,6 +247,24 @@ def test_kill_9_loses_nothing_and_resume_finishes_the_campaign(
     assert max(keys.values()) == 1
     assert {t for t, _ in keys} == set(range(4))  # every trial, each once
     assert not (report / "journal.jsonl").exists()  # all of it is in results.json
+
+
+def test_ctrl_c_during_a_dask_build_is_one_line_and_resumable(tmp_path: Path) -> None:
+    out = tmp_path / "t"
+    args = ("table", "build", "--out", str(out), "--samples", "40", "--chunk-size", "2",
+            "--object", "sphere", "--workers", "2", "--quiet")  # fmt: skip
+    proc = start_cli(*args, cwd=tmp_path)
+    wait_for(lambda: out.is_dir() and len(list(out.glob("part-*"))) >= 1, proc, 300)
+    ctrl_c(proc)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130 and "Traceback" not in err, err
+    assert stderr_lines(err) == ["simplehands: aborted"]
+    kept = len(list(out.glob("part-*")))
+    done = run_cli(*args, "--resume", "--json", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["chunks_kept"] == kept
+    table, _ = load(out)
+    assert table.column("sample_id").to_pylist() == list(range(40))
 
 
 # ------------------------------------------------------- 7-8. report preflight

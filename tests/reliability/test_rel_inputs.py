@@ -13,7 +13,6 @@ import math
 from pathlib import Path
 from typing import Any
 
-import click
 import pytest
 import tomli_w
 from hypothesis import HealthCheck, given, settings
@@ -21,6 +20,7 @@ from hypothesis import strategies as st
 
 from simplehands.cli.guard import SEED, FiniteFloat
 from simplehands.cli.main import main
+from simplehands.errors import ParameterError
 
 SETTINGS = settings(
     max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
@@ -67,8 +67,8 @@ def test_finite_float_returns_a_finite_value_in_range_or_fails(
     t = FiniteFloat(low, low + span)
     try:
         v = t.convert(value, None, None)
-    except click.BadParameter as exc:
-        assert "expected a finite number in" in exc.format_message()
+    except ParameterError as exc:
+        assert "expected a finite number in" in str(exc) and "\n" not in str(exc)
         return
     assert math.isfinite(v) and low <= v <= low + span
 
@@ -77,7 +77,8 @@ def test_finite_float_returns_a_finite_value_in_range_or_fails(
 def test_a_seed_is_an_integer_from_0_to_2_63(value: str) -> None:
     try:
         v = SEED.convert(value, None, None)
-    except click.BadParameter:
+    except ParameterError as exc:
+        assert "expected an integer in [0, " in str(exc)
         return
     assert isinstance(v, int) and 0 <= v < 2**63
 
@@ -117,7 +118,7 @@ def test_binpick_numbers_are_bounded_before_any_work(
             "--cache", str(tmp_path / "c"), option, value]  # fmt: skip
     outcome, got = run(capsys, argv)
     if outcome == "refused":
-        assert option in got or "Invalid value" in got
+        assert f"{option}=" in got
         return
     low, high = BINPICK_NUMBERS[option]
     field = option.lstrip("-").replace("-", "_")
@@ -226,9 +227,9 @@ def test_an_unreadable_config_or_hand_file_is_one_line(
 LOCALIZE_NUMBERS = {
     "--neighbors": (1, 1000),
     "--threshold": (0.0, 1.0),
-    "--position-tol": (0.0, 1.0),
-    "--angle-tol": (0.0, math.pi),
-    "--min-class-size": (1, 10**6),
+    "--position-tol": (0.0, math.inf),
+    "--angle-tol": (0.0, math.inf),
+    "--min-class-size": (1, math.inf),
 }
 
 

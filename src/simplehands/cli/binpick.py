@@ -10,7 +10,7 @@ from typing import Any
 
 import click
 
-from simplehands.cli.guard import FRICTION, SEED, WORKERS, FiniteFloat
+from simplehands.cli.guard import FRICTION, SEED, WORKERS, BoundedInt, FiniteFloat
 from simplehands.cli.output import emit, json_option
 
 #: Summary keys that ``--json`` gives for every strategy.
@@ -43,11 +43,11 @@ JSON_KEYS = (
     help="Run several strategies on the same bins: 'all' or e.g. 'plain,shake,sweep'.",
 )
 @click.option(
-    "--trials", type=click.IntRange(1, 10**6), default=50, show_default=True, help="Parts to pick."
+    "--trials", type=BoundedInt(1, 10**6), default=50, show_default=True, help="Parts to pick."
 )
 @click.option(
     "--attempts",
-    type=click.IntRange(1, 1000),
+    type=BoundedInt(1, 1000),
     default=5,
     show_default=True,
     help="Attempt budget a trial.",
@@ -55,14 +55,14 @@ JSON_KEYS = (
 @click.option("--seed", type=SEED, default=1, show_default=True, help="Seed of bins and choices.")
 @click.option(
     "--table-samples",
-    type=click.IntRange(10, 10**7),
+    type=BoundedInt(10, 10**7),
     default=300,
     show_default=True,
     help="Bin grasps in each strategy's training table.",
 )
 @click.option(
     "--picks-per-bin",
-    type=click.IntRange(0, 10**4),
+    type=BoundedInt(0, 10**4),
     default=None,
     help="Trials a bin serves before a fresh one (default: half its parts; 0: until empty).",
 )

@@ -21,7 +21,7 @@ from typing import Any
 
 import click
 
-from simplehands.errors import SimpleHandsError
+from simplehands.errors import ParameterError, SimpleHandsError
 
 
 def _reason(exc: OSError) -> str:
@@ -104,12 +104,18 @@ def read_text(name: str, path: Path, *, limit: int = 16 * 2**20) -> str:
         ) from None
 
 
+def _name(param: click.Parameter | None) -> str:
+    opts = getattr(param, "opts", None)
+    return str(opts[0]) if opts else (param.name or "value") if param else "value"
+
+
 class FiniteFloat(click.ParamType):
     """A float option that must be finite and inside ``[low, high]`` (bounds optional).
 
     ``click.FloatRange`` lets NaN through (every comparison with NaN is false), so
-    the CLI's numbers are parsed by this type instead: a bad value is a usage error,
-    one line naming the option, the value and what is allowed, before any work.
+    the CLI's numbers are parsed by this type instead: a bad value is a
+    :class:`~simplehands.errors.ParameterError` (one line naming the option, the value
+    and what is allowed; exit 2) before any work.
     """
 
     name = "number"
@@ -128,35 +134,55 @@ class FiniteFloat(click.ParamType):
         self.unit = unit
 
     def allowed(self) -> str:
+        unit = f" ({self.unit})" if self.unit else ""
+        if self.low is None and self.high is None:
+            return f"a finite number{unit}"
         lo = "-inf" if self.low is None else f"{self.low:g}"
         hi = "inf" if self.high is None else f"{self.high:g}"
         left = "(" if self.low_open or self.low is None else "["
         right = ")" if self.high_open or self.high is None else "]"
-        unit = f" {self.unit}" if self.unit else ""
         return f"a finite number in {left}{lo}, {hi}{right}{unit}"
 
     def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
-        if isinstance(value, float) and math.isfinite(value):
-            v = value
-        else:
-            try:
-                v = float(value)
-            except (TypeError, ValueError):
-                self.fail(f"{value!r} is not a number; expected {self.allowed()}", param, ctx)
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise ParameterError(_name(param), value, self.allowed()) from None
         bad = not math.isfinite(v)
         if self.low is not None:
             bad |= v <= self.low if self.low_open else v < self.low
         if self.high is not None:
             bad |= v >= self.high if self.high_open else v > self.high
         if bad:
-            self.fail(f"{value!r} is out of range; expected {self.allowed()}", param, ctx)
+            raise ParameterError(_name(param), value, self.allowed())
+        return v
+
+
+class BoundedInt(click.ParamType):
+    """An integer option in ``[low, high]``: no float, no bool, no unbounded count."""
+
+    name = "integer"
+
+    def __init__(self, low: int, high: int) -> None:
+        self.low, self.high = low, high
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
+        allowed = f"an integer in [{self.low}, {self.high}]"
+        if isinstance(value, bool):
+            raise ParameterError(_name(param), value, allowed)
+        try:
+            v = value if isinstance(value, int) else int(str(value).strip(), 10)
+        except ValueError:
+            raise ParameterError(_name(param), value, allowed) from None
+        if not self.low <= v <= self.high:
+            raise ParameterError(_name(param), v, allowed)
         return v
 
 
 #: Seeds: numpy takes any integer >= 0; 2**63 - 1 keeps them exact in JSON and Parquet.
-SEED = click.IntRange(0, 2**63 - 1)
+SEED = BoundedInt(0, 2**63 - 1)
 #: Worker processes: beyond a few hundred a local pool only thrashes.
-WORKERS = click.IntRange(0, 512)
+WORKERS = BoundedInt(0, 512)
 #: Friction coefficients (MuJoCo's sliding friction; rubber on rubber is about 1-2).
 FRICTION = FiniteFloat(0.0, 10.0)
 

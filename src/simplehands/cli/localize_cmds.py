@@ -8,13 +8,13 @@ from typing import Any
 
 import click
 
-from simplehands.cli.guard import SEED, FiniteFloat
+from simplehands.cli.guard import SEED, BoundedInt, FiniteFloat
 from simplehands.cli.output import emit, json_option
 
 settings_options = [
     click.option(
         "--neighbors",
-        type=click.IntRange(1, 1000),
+        type=BoundedInt(1, 1000),
         default=15,
         show_default=True,
         help="Neighbours that vote.",
@@ -28,14 +28,14 @@ settings_options = [
     ),
     click.option(
         "--position-tol",
-        type=FiniteFloat(0.0, 1.0, low_open=True, unit="m"),
+        type=FiniteFloat(unit="m"),  # > 0: LocalizerSettings
         default=0.003,
         show_default=True,
         help="Pose-class tolerance on position, m.",
     ),
     click.option(
         "--angle-tol",
-        type=FiniteFloat(0.0, 180.0, low_open=True, unit="deg"),
+        type=FiniteFloat(unit="deg"),  # > 0: LocalizerSettings
         default=10.0,
         show_default=True,
         help="Pose-class tolerance on orientation, degrees.",
@@ -47,7 +47,7 @@ settings_options = [
     ),
     click.option(
         "--min-class-size",
-        type=click.IntRange(1, 10**6),
+        type=BoundedInt(-(2**63), 2**63 - 1),  # >= 1: LocalizerSettings
         default=5,
         show_default=True,
         help="Smallest pose class, in single-object grasps.",

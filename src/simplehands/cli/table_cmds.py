@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from simplehands.cli.guard import FRICTION, SEED, WORKERS, FiniteFloat
+from simplehands.cli.guard import FRICTION, SEED, WORKERS, BoundedInt, FiniteFloat
 from simplehands.cli.output import emit, json_option
 
 
@@ -31,10 +31,10 @@ from simplehands.cli.output import emit, json_option
 @click.option("--objects", default=None, help="Object counts for bins, e.g. cylinder:10.")
 @click.option("--scene", default=None, help="table, palm or bin.")
 @click.option("--generator", default=None, help="dynamic, kinematic or refine.")
-@click.option("--samples", type=click.IntRange(1, 10**8), default=None, help="Number of grasps.")
+@click.option("--samples", type=BoundedInt(1, 10**8), default=None, help="Number of grasps.")
 @click.option("--seed", type=SEED, default=None, help="Root seed.")
 @click.option(
-    "--chunk-size", type=click.IntRange(1, 10**6), default=None, help="Samples per part/task."
+    "--chunk-size", type=BoundedInt(1, 10**6), default=None, help="Samples per part/task."
 )
 @click.option("--friction", type=FRICTION, default=None, help="Friction coefficient.")
 @click.option(

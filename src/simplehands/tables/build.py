@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from simplehands._sigint import workers_ignore_sigint
 from simplehands.errors import ParameterError, SimpleHandsError
 from simplehands.tables.chunk import run_chunk
 from simplehands.tables.progress import Progress
@@ -190,14 +191,15 @@ def _run_on_dask(
     cluster = None
     if scheduler is None:
         n = workers or os.cpu_count() or 1
-        cluster = LocalCluster(
-            n_workers=n,
-            threads_per_worker=1,
-            processes=True,
-            # A random port: a fixed one collides with any other cluster on the machine.
-            dashboard_address=":0",
-            silence_logs=logging.ERROR,
-        )
+        with workers_ignore_sigint():  # Ctrl-C is the client's: no worker tracebacks
+            cluster = LocalCluster(
+                n_workers=n,
+                threads_per_worker=1,
+                processes=True,
+                # A random port: a fixed one collides with any other cluster on the machine.
+                dashboard_address=":0",
+                silence_logs=logging.ERROR,
+            )
         client = Client(cluster)
     else:
         client = Client(scheduler)

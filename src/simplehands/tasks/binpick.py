@@ -26,9 +26,10 @@ from typing import Any
 
 import numpy as np
 
+from simplehands._sigint import workers_ignore_sigint
 from simplehands.errors import ParameterError
 from simplehands.tables.progress import Progress
-from simplehands.tasks.binpick_journal import Journal
+from simplehands.tasks.binpick_journal import Journal, critical
 from simplehands.tasks.binpick_score import decision_outcome, summarize
 from simplehands.tasks.binpick_strategy import (
     TABLE_KINDS,
@@ -525,18 +526,20 @@ def run_campaign(
             records.extend(kept)
             bar.update(job.n_trials)
 
-    def count_trials(rec: dict[str, Any]) -> None:
+    def keep(rec: dict[str, Any]) -> None:
+        with critical():  # in memory and in the journal, or in neither
+            records.append(rec)
+            if journal is not None:
+                journal.record(rec)
         if rec["accept"] or rec["attempt"] == spec.attempts:
             bar.update(1)
-        if journal is not None:
-            journal.record(rec)
         if on_record is not None:
             on_record(rec)
 
     try:
         if workers is None or workers <= 1 or len(todo) <= 1:
             # Records reach ``records`` as they are made, so Ctrl-C keeps them all.
-            sink = _chain(records, count_trials)
+            sink = keep
             for job in todo:
                 if journal is not None:
                     journal.start(spec.strategy, job.index)
@@ -559,17 +562,6 @@ def run_campaign(
         interrupted=interrupted,
         wall_seconds=time.perf_counter() - t0,
     )
-
-
-def _chain(
-    sink: list[dict[str, Any]], user: Callable[[dict[str, Any]], None] | None
-) -> Callable[[dict[str, Any]], None]:
-    def on(rec: dict[str, Any]) -> None:
-        sink.append(rec)
-        if user is not None:
-            user(rec)
-
-    return on
 
 
 def _ignore_sigint() -> None:
@@ -599,16 +591,18 @@ def _run_parallel(
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_ignore_sigint)
     clean = False
     try:
-        futures = {pool.submit(_run_bin_job, job): job for job in jobs}
+        with workers_ignore_sigint():  # the workers start on the first submits
+            futures = {pool.submit(_run_bin_job, job): job for job in jobs}
         for f in as_completed(futures):
             job = futures[f]
             recs = f.result()
-            if journal is not None:
-                journal.start(job.spec.strategy, job.index)
-                for rec in recs:
-                    journal.record(rec)
-                journal.finish(job.spec.strategy, job.index)
-            records.extend(recs)
+            with critical():  # in memory and in the journal, or in neither
+                records.extend(recs)
+                if journal is not None:
+                    journal.start(job.spec.strategy, job.index)
+                    for rec in recs:
+                        journal.record(rec)
+                    journal.finish(job.spec.strategy, job.index)
             bar.update(job.n_trials)
         clean = True
     finally:

@@ -48,6 +48,27 @@ class Interrupted(KeyboardInterrupt):
         return 128 + self.signum
 
 
+#: Depth of :func:`critical` sections, and the signals that arrived inside one.
+_CRITICAL = [0]
+_PENDING: list[int] = []
+
+
+@contextlib.contextmanager
+def critical() -> Iterator[None]:
+    """A section a signal must not cut in two (a record kept in memory and journaled).
+
+    Under :func:`stop_on_signals`, a signal that arrives inside it is raised as
+    :class:`Interrupted` when the outermost section ends.
+    """
+    _CRITICAL[0] += 1
+    try:
+        yield
+    finally:
+        _CRITICAL[0] -= 1
+        if _CRITICAL[0] == 0 and _PENDING:
+            raise Interrupted(_PENDING.pop())
+
+
 @contextlib.contextmanager
 def stop_on_signals() -> Iterator[list[int]]:
     """Turn the first SIGINT or SIGTERM into :class:`Interrupted`; ignore the later ones.
@@ -61,7 +82,10 @@ def stop_on_signals() -> Iterator[list[int]]:
     def on_signal(signum: int, frame: FrameType | None) -> None:
         seen.append(signum)
         if len(seen) == 1:
-            raise Interrupted(signum)
+            if _CRITICAL[0]:
+                _PENDING.append(signum)  # raised when the critical section ends
+            else:
+                raise Interrupted(signum)
 
     names = (signal.SIGINT, signal.SIGTERM)
     try:
@@ -72,6 +96,7 @@ def stop_on_signals() -> Iterator[list[int]]:
     try:
         yield seen
     finally:
+        _PENDING.clear()
         for s, handler in old.items():
             signal.signal(s, handler)
 

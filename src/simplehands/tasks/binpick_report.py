@@ -203,6 +203,8 @@ def write_report(
     figs = [("Trials picked by attempt k", _png(plot_success_by_attempt(curves)))]
     for name, res in results.items():
         recs = [r for r in res.records if r["outcome"] != "diverged"]
+        if not recs:
+            continue  # an interrupted campaign may have no attempt to plot yet
         enc = np.array([r["encoders"] for r in recs]).reshape(len(recs), -1)
         outcomes = np.array([r["outcome"] for r in recs], dtype=str)
         figs.append(
