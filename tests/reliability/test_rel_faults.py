@@ -383,3 +383,86 @@ def test_mujoco_log_goes_where_asked(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     assert "Nan, Inf or huge value in QVEL" in log.read_text()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["logs"]
+
+
+# -------------------------------------------- a full disk, a failing worker
+def test_a_full_disk_during_a_build_keeps_the_parts_written(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import errno
+
+    import simplehands.tables.storage as storage
+
+    real = pq.write_table
+    calls = []
+
+    def full_after_one(table: object, where: object, **kw: object) -> None:
+        calls.append(where)
+        if len(calls) > 1:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        real(table, where, **kw)
+
+    monkeypatch.setattr(storage.pq, "write_table", full_after_one)
+    out = tmp_path / "t"
+    args = ("table", "build", "--out", str(out), "--samples", "6", "--chunk-size", "2",
+            "--object", "sphere", "--workers", "0", "--quiet")  # fmt: skip
+    code, _, err = cli(capsys, *args)
+    assert code == 2
+    one_error_line(err, "part-000001.parquet", "No space left", "--resume")
+    assert [p.name for p in out.iterdir()] == ["part-000000.parquet"]
+    monkeypatch.setattr(storage.pq, "write_table", real)
+    code, _, err = cli(capsys, *args, "--resume")
+    assert code == 0, err
+    assert load(out)[0].column("sample_id").to_pylist() == list(range(6))
+
+
+def test_an_error_on_a_dask_worker_is_the_same_one_line(tmp_path: Path) -> None:
+    (tmp_path / ".t.staging").write_text("in the way")  # the worker cannot stage its part
+    done = run_cli("table", "build", "--out", str(tmp_path / "t"), "--samples", "2",
+                   "--object", "sphere", "--workers", "1", "--quiet", cwd=tmp_path)  # fmt: skip
+    assert done.returncode == 2
+    one_error_line(done.stderr, "part-000000.parquet", "could not be written")
+
+
+@pytest.mark.parametrize("where", ["journal", "report"])
+def test_a_full_disk_during_a_campaign_is_one_line_and_keeps_the_journal(
+    campaign_cache: Path,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+    where: str,
+) -> None:
+    import errno
+
+    import simplehands.tasks.binpick_journal as bj
+    import simplehands.tasks.binpick_report as br
+    from simplehands.tasks.binpick_journal import read_journal
+
+    def full(*args: object, **kw: object) -> None:
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    if where == "journal":
+        real = bj.Journal._append
+        lines: list[object] = []
+
+        def full_after_four(self: object, doc: dict[str, object]) -> None:
+            lines.append(doc)
+            if len(lines) > 4:  # the bin's start, the header, two records
+                full()
+            real(self, doc)  # type: ignore[arg-type]
+
+        monkeypatch.setattr(bj.Journal, "_append", full_after_four)
+    else:
+        monkeypatch.setattr(br, "write_text_atomic", full)
+    report = tmp_path / "rep"
+    code, _, err = cli(capsys, "binpick", *CAMPAIGN, "--trials", "2", "--cache",
+                       str(campaign_cache), "--report", str(report), "--no-video", "--json",
+                       "--workers", "0")  # fmt: skip
+    assert code == 2
+    one_error_line(err, "No space left", "journal.jsonl")
+    _, bins, _ = read_journal(report / "journal.jsonl")
+    saved = [r for recs in bins.values() for r in recs]
+    if where == "journal":
+        assert len(saved) == 2  # two records, then the disk was full
+    else:
+        assert {r["trial"] for r in saved} == {0, 1}  # every trial is in the journal

@@ -198,7 +198,8 @@ def _run_on_dask(
                 processes=True,
                 # A random port: a fixed one collides with any other cluster on the machine.
                 dashboard_address=":0",
-                silence_logs=logging.ERROR,
+                # A task error is raised again here, as one line: the worker need not log it.
+                silence_logs=logging.CRITICAL,
             )
         client = Client(cluster)
     else:

@@ -121,11 +121,20 @@ def write_part(out_dir: Path, chunk: int, table: pa.Table) -> Path:
     reader verifies, so a flipped byte is an error rather than a wrong number.
     """
     stage = staging_dir(out_dir)
-    stage.mkdir(parents=True, exist_ok=True)
     tmp = stage / f"{part_name(chunk)}.{os.getpid()}.tmp"
-    pq.write_table(table, tmp, compression="zstd", write_page_checksum=True)
     final = out_dir / part_name(chunk)
-    os.replace(tmp, final)
+    try:
+        stage.mkdir(parents=True, exist_ok=True)
+        pq.write_table(table, tmp, compression="zstd", write_page_checksum=True)
+        os.replace(tmp, final)
+    except OSError as exc:
+        # A full disk or a vanished folder: the parts already written stay valid.
+        with contextlib.suppress(OSError):
+            tmp.unlink(missing_ok=True)
+        raise SimpleHandsError(
+            f"{final} could not be written ({exc.strerror or _one_line(exc)}); the parts "
+            "written before are kept: free the space and run again with --resume"
+        ) from None
     return final
 
 
