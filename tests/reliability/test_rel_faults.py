@@ -120,6 +120,32 @@ def test_a_flipped_byte_is_an_error_for_every_reader(
     assert not (tmp_path / "m.npz").exists()
 
 
+def test_bytes_flipped_across_a_part_are_refused_or_harmless(
+    sphere_table: Path, tmp_path: Path
+) -> None:
+    """Every 16th byte of a part inverted in turn: never a wrong table, never a traceback."""
+    from simplehands.errors import SimpleHandsError
+
+    table = tmp_path / "t"
+    shutil.copytree(sphere_table, table)
+    part = table / "part-000001.parquet"
+    good = part.read_bytes()
+    reference = json.dumps(load(sphere_table)[0].to_pylist())  # NaN-aware: "NaN" == "NaN"
+    refused = 0
+    for pos in range(0, len(good), 16):
+        damaged = bytearray(good)
+        damaged[pos] ^= 0xFF
+        part.write_bytes(bytes(damaged))
+        try:
+            got = load(table)[0]
+        except SimpleHandsError as exc:
+            assert "part-000001.parquet" in str(exc) and "\n" not in str(exc)
+            refused += 1
+            continue
+        assert json.dumps(got.to_pylist()) == reference, f"byte {pos} changed the table"
+    assert refused > len(good) // 32  # most of the file is checked data
+
+
 # ------------------------------------- 3. foreign, duplicate and metadata-less parts
 def foreign_part(sphere_table: Path, tmp_path: Path) -> Path:
     """A part of another spec (seed 9) in place of chunk 1."""

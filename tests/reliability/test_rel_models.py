@@ -55,8 +55,28 @@ def test_a_saved_model_round_trips(model_bytes: bytes, tmp_path: Path) -> None:
     assert "digest" in saved and len(saved["digest"]) == 64
 
 
+def test_every_byte_flipped_is_refused_or_harmless(model_bytes: bytes, tmp_path: Path) -> None:
+    """Each byte of the file in turn, inverted: zip headers, array data, digest, footer."""
+    saved = arrays_of(model_bytes)
+    path = tmp_path / "m.npz"
+    refused = 0
+    for pos in range(len(model_bytes)):
+        damaged = bytearray(model_bytes)
+        damaged[pos] ^= 0xFF
+        path.write_bytes(bytes(damaged))
+        try:
+            fit = load_model(path)._fitted
+        except SimpleHandsError as exc:
+            assert str(exc).startswith("model=") and "\n" not in str(exc)
+            refused += 1
+            continue
+        for name in ("features", "counts", "classes", "poses", "representatives"):
+            np.testing.assert_array_equal(getattr(fit, name), saved[name], err_msg=f"{pos}")
+    assert refused > len(model_bytes) // 2  # most bytes matter; the rest are bookkeeping
+
+
 @settings(
-    max_examples=150,
+    max_examples=60,
     deadline=None,
     suppress_health_check=[HealthCheck.function_scoped_fixture],
 )

@@ -15,7 +15,6 @@ from __future__ import annotations
 import hashlib
 import json
 import zipfile
-import zlib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -91,8 +90,11 @@ def read_model_file(path: Path) -> tuple[dict[str, NDArray[Any]], dict[str, Any]
         raise fault("a folder, not a file") from None
     except FileNotFoundError:
         raise SimpleHandsError(f"{what} does not exist") from None
-    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as exc:
-        raise fault(f"unreadable ({_first_line(exc)})") from None
+    except Exception as exc:
+        # zipfile and np.load raise a dozen kinds on a damaged file (BadZipFile,
+        # zlib.error, EOFError, struct.error, ValueError, NotImplementedError for an
+        # unknown compression, RuntimeError for "encrypted"): all are this one fault.
+        raise fault(f"unreadable ({type(exc).__name__}: {_first_line(exc)})") from None
     missing = sorted((set(ARRAYS) | {"digest"}) - set(arrays))
     extra = sorted(set(arrays) - set(ARRAYS) - {"digest"})
     if missing or extra:

@@ -30,10 +30,13 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from simplehands.errors import SimpleHandsError
-from simplehands.tables.schema import METADATA_KEY, SCHEMA_VERSION
+from simplehands.tables.schema import METADATA_KEY, SCHEMA_VERSION, table_schema
 from simplehands.tables.spec import TableSpec
 
 PART_RE = re.compile(r"^part-(\d{6})\.parquet$")
+#: What pyarrow raises on a damaged file: besides ArrowException and OSError, a flipped
+#: byte in the footer gives UnicodeDecodeError (a ValueError) or NotImplementedError.
+_DAMAGED = (pa.ArrowException, OSError, ValueError, KeyError, IndexError, NotImplementedError)
 
 
 def part_name(chunk: int) -> str:
@@ -149,7 +152,7 @@ def read_metadata(path: Path) -> dict[str, Any]:
     """
     try:
         schema = pq.read_schema(path)
-    except (pa.ArrowException, OSError) as exc:
+    except _DAMAGED as exc:
         raise SimpleHandsError(f"{path} is not a readable Parquet file: {_one_line(exc)}") from None
     raw = (schema.metadata or {}).get(METADATA_KEY)
     if raw is None:
@@ -209,7 +212,7 @@ def check_part(entry: Path, spec: TableSpec | None, what: str) -> tuple[int, Tab
         )
     try:
         rows = pq.read_metadata(entry).num_rows
-    except (pa.ArrowException, OSError) as exc:
+    except _DAMAGED as exc:
         raise SimpleHandsError(f"{entry} has an unreadable footer: {_one_line(exc)}") from None
     expected = len(spec.chunk_range(chunk))
     if rows != expected:
@@ -224,9 +227,20 @@ def read_part(entry: Path, spec: TableSpec, chunk: int) -> pa.Table:
     """Read one part, verifying its page checksums and that it holds its chunk's samples."""
     try:
         table = pq.read_table(entry, page_checksum_verification=True)
-    except (pa.ArrowException, OSError) as exc:
+    except _DAMAGED as exc:
         raise SimpleHandsError(f"{entry} is corrupt: {_one_line(exc)}") from None
-    ids = table.column("sample_id").to_pylist() if "sample_id" in table.column_names else None
+    expected = table_schema()
+    if not table.schema.remove_metadata().equals(expected):
+        wrong = [
+            f.name
+            for f in expected
+            if f.name not in table.schema.names or table.schema.field(f.name).type != f.type
+        ]
+        raise SimpleHandsError(
+            f"{entry} does not have the grasp-table schema (columns {wrong[:3] or 'added'} "
+            "differ); remove it"
+        )
+    ids = table.column("sample_id").to_pylist()
     if ids != list(spec.chunk_range(chunk)):
         raise SimpleHandsError(
             f"{entry} does not hold the samples of chunk {chunk} (a duplicate or renamed "
