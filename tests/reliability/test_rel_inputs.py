@@ -278,3 +278,20 @@ def test_an_unwritable_model_destination_is_refused_before_the_fit(
     }[out]
     outcome, line = run(capsys, ["localize", "fit", str(table), "--out", str(dest)])
     assert outcome == "refused" and "--out=" in line
+
+
+@pytest.mark.parametrize(
+    ("extra", "needle"),
+    [
+        (["--object", "sphere", "--shake"], "--shake="),
+        (["--object", "sphere", "--sweep"], "--sweep="),
+        (["--scene", "table", "--object", "sphere", "--shake"], "--shake="),
+        (["--scheduler", "tcp://127.0.0.1:1", "--workers", "2"], "--workers="),
+    ],
+)
+def test_options_that_would_be_ignored_are_refused(
+    no_build: None, tmp_path: Path, capsys: pytest.CaptureFixture[str], extra: list[str],
+    needle: str,
+) -> None:  # fmt: skip
+    outcome, line = run(capsys, ["table", "build", "--out", str(tmp_path / "t"), *extra])
+    assert outcome == "refused" and needle in line

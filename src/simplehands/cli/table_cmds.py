@@ -110,6 +110,14 @@ def build(
     )
     from simplehands.cli.guard import writable_dir
 
+    # Options that would be silently ignored are refused: they say the user meant else.
+    for flag, given in (("--shake", shake), ("--sweep", sweep)):
+        if given and spec.scene != "bin":
+            raise ParameterError(flag, True, f"the bin scene (--scene bin), not {spec.scene!r}")
+    if scheduler is not None and workers is not None:
+        raise ParameterError(
+            "--workers", workers, "no --workers with --scheduler (the cluster has its own)"
+        )
     writable_dir("--out", out_dir.parent)  # its lock and staging folder live there
     report = build_table(
         spec,
