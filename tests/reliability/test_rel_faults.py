@@ -492,3 +492,39 @@ def test_a_full_disk_during_a_campaign_is_one_line_and_keeps_the_journal(
         assert len(saved) == 2  # two records, then the disk was full
     else:
         assert {r["trial"] for r in saved} == {0, 1}  # every trial is in the journal
+
+
+def test_a_second_campaign_into_one_report_folder_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from simplehands.tables.storage import exclusive_out_dir
+
+    rep = tmp_path / "rep"
+    with exclusive_out_dir(rep, option="--report", who="campaign"):
+        code, _, err = cli(capsys, "binpick", *CAMPAIGN, "--trials", "2", "--cache",
+                           str(tmp_path / "c"), "--report", str(rep))  # fmt: skip
+    assert code == 2
+    one_error_line(err, f"--report='{rep}'", "another campaign", f"pid {os.getpid()}")
+    assert not any((tmp_path / "c").iterdir())  # refused before the table was built
+
+
+def test_a_journal_line_cut_by_a_kill_is_dropped_before_appending(tmp_path: Path) -> None:
+    from simplehands.tasks.binpick_journal import Journal, read_journal
+
+    campaign = {"spec": {"seed": 1}, "strategies": ["plain"]}
+    j = Journal(tmp_path, campaign)
+    j.start("plain", 0)
+    j.record({"strategy": "plain", "bin": 0, "trial": 0, "attempt": 1})
+    j.finish("plain", 0)
+    j.close()
+    with open(j.path, "a", encoding="utf-8") as fh:
+        fh.write('{"start": ["plain", 1]}\n{"record": {"strategy": "pl')  # kill -9 here
+    resumed = Journal(tmp_path, campaign, resume=True)
+    assert list(resumed.done) == [("plain", 0)]
+    resumed.start("plain", 1)
+    resumed.record({"strategy": "plain", "bin": 1, "trial": 1, "attempt": 1})
+    resumed.finish("plain", 1)
+    resumed.close()
+    _, bins, done = read_journal(j.path)
+    assert done == {("plain", 0), ("plain", 1)}
+    assert [len(bins[k]) for k in sorted(bins)] == [1, 1]

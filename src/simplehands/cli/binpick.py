@@ -110,12 +110,11 @@ def binpick(as_json: bool, **kw: Any) -> None:
     """Pick parts blindly from a bin: reach, grasp, withdraw, classify, retry (Sec. 1.1)."""
     if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
         os.environ["MUJOCO_GL"] = "egl"
-    from dataclasses import replace
 
     from simplehands.cli.guard import is_table_dir, writable_dir
-    from simplehands.errors import ParameterError, SimpleHandsError
-    from simplehands.tasks.binpick import CampaignSpec, run_comparison
-    from simplehands.tasks.binpick_journal import Journal, stop_on_signals
+    from simplehands.errors import ParameterError
+    from simplehands.tables.storage import exclusive_out_dir
+    from simplehands.tasks.binpick import CampaignSpec
     from simplehands.tasks.binpick_report import check_report_dir
     from simplehands.tasks.binpick_strategy import check_strategy, parse_compare
 
@@ -150,6 +149,28 @@ def binpick(as_json: bool, **kw: Any) -> None:
         writable_dir("--cache", kw["cache"])
     created = not folder.exists()
     writable_dir(name, folder)
+    # One campaign per report folder: two would append to one journal.
+    with exclusive_out_dir(folder, option=name, who="campaign", tidy=report is None):
+        _campaign(kw, as_json, spec, strategies, folder, name, report, created)
+
+
+def _campaign(
+    kw: dict[str, Any],
+    as_json: bool,
+    spec: Any,
+    strategies: tuple[str, ...],
+    folder: Path,
+    name: str,
+    report: Path | None,
+    created: bool,
+) -> None:
+    """Run the campaign journaling into ``folder``, save it, say how it ended."""
+    from dataclasses import replace
+
+    from simplehands.errors import SimpleHandsError
+    from simplehands.tasks.binpick import run_comparison
+    from simplehands.tasks.binpick_journal import Journal, stop_on_signals
+
     journal = Journal(
         folder,
         {"spec": spec.to_dict(), "strategies": list(strategies)},

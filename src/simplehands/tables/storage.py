@@ -55,7 +55,9 @@ def lock_path(out_dir: Path) -> Path:
 
 
 @contextlib.contextmanager
-def exclusive_out_dir(out_dir: Path) -> Iterator[None]:
+def exclusive_out_dir(
+    out_dir: Path, *, option: str = "--out", who: str = "build", tidy: bool = False
+) -> Iterator[None]:
     """Hold ``out_dir``'s lock for the whole block; refuse at once if another holds it.
 
     The lock is an OS file lock (``filelock``), released by the OS if the holder dies
@@ -78,16 +80,16 @@ def exclusive_out_dir(out_dir: Path) -> Iterator[None]:
         lock.acquire()
     except Timeout:
         try:
-            who = holder.read_text(encoding="utf-8").strip() or "an unknown process"
+            holder_text = holder.read_text(encoding="utf-8").strip() or "an unknown process"
         except OSError:
-            who = "an unknown process"
+            holder_text = "an unknown process"
         raise SimpleHandsError(
-            f"--out={str(out_dir)!r} is being written by another build ({who}; lock "
-            f"{path}); wait for it to finish or choose another folder"
+            f"{option}={str(out_dir)!r} is being written by another {who} ({holder_text}; "
+            f"lock {path}); wait for it to finish or choose another folder"
         ) from None
     except OSError as exc:
         raise SimpleHandsError(
-            f"--out={str(out_dir)!r} cannot be locked for writing: {_one_line(exc)}"
+            f"{option}={str(out_dir)!r} cannot be locked for writing: {_one_line(exc)}"
         ) from None
     try:
         stamp = time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime())
@@ -98,6 +100,12 @@ def exclusive_out_dir(out_dir: Path) -> Iterator[None]:
         with contextlib.suppress(OSError):
             holder.unlink()
         lock.release()
+        if tidy:
+            # Leaves no lock file behind (in a user's working folder, say). A writer
+            # that opened the file before this unlink and locks it now races one that
+            # creates a new file; both must start within this instant, so it is rare.
+            with contextlib.suppress(OSError):
+                path.unlink()
 
 
 def table_metadata(spec: TableSpec) -> dict[bytes, bytes]:

@@ -158,6 +158,8 @@ class Journal:
         if self._fh is None:
             self.folder.mkdir(parents=True, exist_ok=True)
             new = not self.path.exists()
+            if not new:
+                _drop_cut_line(self.path)
             fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, file_mode())
             self._fh = os.fdopen(fd, "a", encoding="utf-8")
             if new:
@@ -190,6 +192,14 @@ class Journal:
         """Delete the journal (once its records are saved in ``results.json``)."""
         self.close()
         self.path.unlink(missing_ok=True)
+
+
+def _drop_cut_line(path: Path) -> None:
+    """Truncate a last line that a kill cut short (no newline), before appending."""
+    with open(path, "rb+") as fh:
+        data = fh.read()
+        if data and not data.endswith(b"\n"):
+            fh.truncate(data.rfind(b"\n") + 1)
 
 
 def read_journal(
