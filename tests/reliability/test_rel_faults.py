@@ -528,3 +528,24 @@ def test_a_journal_line_cut_by_a_kill_is_dropped_before_appending(tmp_path: Path
     _, bins, done = read_journal(j.path)
     assert done == {("plain", 0), ("plain", 1)}
     assert [len(bins[k]) for k in sorted(bins)] == [1, 1]
+
+
+def test_an_unfinished_journal_is_never_overwritten_without_resume(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from simplehands.tasks.binpick_journal import Journal
+
+    rep = tmp_path / "rep"
+    j = Journal(rep, {"spec": {}, "strategies": ["plain"]})
+    j.start("plain", 0)
+    j.close()
+    before = j.path.read_bytes()
+    code, _, err = cli(capsys, "binpick", *CAMPAIGN, "--trials", "2", "--cache",
+                       str(tmp_path / "c"), "--report", str(rep))  # fmt: skip
+    assert code == 2
+    one_error_line(err, "journal.jsonl", "--resume")
+    code, _, err = cli(capsys, "binpick", *CAMPAIGN, "--trials", "2", "--cache",
+                       str(tmp_path / "c"), "--report", str(rep), "--resume")  # fmt: skip
+    assert code == 2
+    one_error_line(err, "journal of another campaign")
+    assert j.path.read_bytes() == before
