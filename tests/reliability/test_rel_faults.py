@@ -549,3 +549,28 @@ def test_an_unfinished_journal_is_never_overwritten_without_resume(
     assert code == 2
     one_error_line(err, "journal of another campaign")
     assert j.path.read_bytes() == before
+
+
+@pytest.mark.parametrize("ending", ["error", "success"])
+def test_a_campaign_without_report_leaves_nothing_in_the_current_folder(
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+    ending: str,
+) -> None:
+    import simplehands.tasks.binpick as bp
+    from simplehands.errors import SimpleHandsError
+
+    def stub(spec: object, strategies: object, **kw: object) -> dict[str, object]:
+        if ending == "error":
+            raise SimpleHandsError("the table could not be built")
+        return {}
+
+    monkeypatch.setattr(bp, "run_comparison", stub)
+    monkeypatch.setattr("simplehands.cli.binpick._result", lambda results, compare: {})
+    monkeypatch.setattr("simplehands.cli.binpick._summary", lambda *a: "done")
+    monkeypatch.chdir(tmp_path)
+    code, _, err = cli(capsys, "binpick", *CAMPAIGN, "--trials", "2", "--cache",
+                       str(tmp_path / "c"))  # fmt: skip
+    assert code == (2 if ending == "error" else 0), err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c"]  # no journal folder, no lock

@@ -150,8 +150,11 @@ def binpick(as_json: bool, **kw: Any) -> None:
     created = not folder.exists()
     writable_dir(name, folder)
     # One campaign per report folder: two would append to one journal.
-    with exclusive_out_dir(folder, option=name, who="campaign", tidy=report is None):
-        _campaign(kw, as_json, spec, strategies, folder, name, report, created)
+    try:
+        with exclusive_out_dir(folder, option=name, who="campaign", tidy=report is None):
+            _campaign(kw, as_json, spec, strategies, folder, name, report, created)
+    finally:
+        _tidy(folder, created)  # only if empty: a journal or results are never removed
 
 
 def _campaign(
