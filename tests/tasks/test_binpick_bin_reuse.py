@@ -11,10 +11,11 @@ from simplehands.errors import ParameterError
 from simplehands.hands.simple_hand import bin_hand
 from simplehands.sim import BIN_FRICTION
 from simplehands.tables.build import build_table
+from simplehands.tables.generators.bin_attempt import table_bin_seed
 from simplehands.tables.schema import NONDETERMINISTIC
 from simplehands.tables.spec import TableSpec
 from simplehands.tables.storage import load
-from simplehands.tasks.binpick_tables import table_bin_seed, table_spec
+from simplehands.tasks.binpick_tables import table_spec
 
 
 def _spec(chunk_size: int) -> TableSpec:

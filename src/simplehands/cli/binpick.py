@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 from pathlib import Path
@@ -9,6 +10,7 @@ from typing import Any
 
 import click
 
+from simplehands.cli.guard import FRICTION, SEED, WORKERS, BoundedInt, FiniteFloat
 from simplehands.cli.output import emit, json_option
 
 #: Summary keys that ``--json`` gives for every strategy.
@@ -40,19 +42,27 @@ JSON_KEYS = (
     default=None,
     help="Run several strategies on the same bins: 'all' or e.g. 'plain,shake,sweep'.",
 )
-@click.option("--trials", type=int, default=50, show_default=True, help="Parts to pick.")
-@click.option("--attempts", type=int, default=5, show_default=True, help="Attempt budget a trial.")
-@click.option("--seed", type=int, default=1, show_default=True, help="Seed of bins and choices.")
+@click.option(
+    "--trials", type=BoundedInt(1, 10**6), default=50, show_default=True, help="Parts to pick."
+)
+@click.option(
+    "--attempts",
+    type=BoundedInt(1, 1000),
+    default=5,
+    show_default=True,
+    help="Attempt budget a trial.",
+)
+@click.option("--seed", type=SEED, default=1, show_default=True, help="Seed of bins and choices.")
 @click.option(
     "--table-samples",
-    type=int,
+    type=BoundedInt(10, 10**7),
     default=300,
     show_default=True,
     help="Bin grasps in each strategy's training table.",
 )
 @click.option(
     "--picks-per-bin",
-    type=int,
+    type=BoundedInt(0, 10**4),
     default=None,
     help="Trials a bin serves before a fresh one (default: half its parts; 0: until empty).",
 )
@@ -67,9 +77,15 @@ JSON_KEYS = (
     is_flag=True,
     help="Localize from the encoders and actuator only, not the wrist load.",
 )
-@click.option("--threshold", type=float, default=0.9, show_default=True, help="Accept threshold.")
-@click.option("--friction", type=float, default=None, help="Contact friction (scene default).")
-@click.option("--workers", type=int, default=None, help="Worker processes (default: none).")
+@click.option(
+    "--threshold",
+    type=FiniteFloat(0.0, 1.0),
+    default=0.9,
+    show_default=True,
+    help="Accept threshold.",
+)
+@click.option("--friction", type=FRICTION, default=None, help="Contact friction (scene default).")
+@click.option("--workers", type=WORKERS, default=None, help="Worker processes (default: none).")
 @click.option(
     "--cache",
     type=click.Path(file_okay=False, path_type=Path),
@@ -84,15 +100,22 @@ JSON_KEYS = (
     help="Write report.html, results.json and trial.mp4 into this folder.",
 )
 @click.option("--no-video", is_flag=True, help="Leave the trial video out of the report.")
+@click.option(
+    "--resume",
+    is_flag=True,
+    help="Finish an interrupted campaign from the journal in the report folder.",
+)
 @json_option
 def binpick(as_json: bool, **kw: Any) -> None:
     """Pick parts blindly from a bin: reach, grasp, withdraw, classify, retry (Sec. 1.1)."""
     if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
         os.environ["MUJOCO_GL"] = "egl"
-    from dataclasses import replace
 
+    from simplehands.cli.guard import is_table_dir, writable_dir
     from simplehands.errors import ParameterError
-    from simplehands.tasks.binpick import CampaignSpec, run_comparison
+    from simplehands.tables.storage import exclusive_out_dir
+    from simplehands.tasks.binpick import CampaignSpec
+    from simplehands.tasks.binpick_report import check_report_dir
     from simplehands.tasks.binpick_strategy import check_strategy, parse_compare
 
     # Validate everything before any work.
@@ -103,9 +126,6 @@ def binpick(as_json: bool, **kw: Any) -> None:
     )
     if kw["workers"] is not None and kw["workers"] < 0:
         raise ParameterError("--workers", kw["workers"], "an integer >= 0")
-    report = kw["report_dir"]
-    if report is not None and report.exists() and not report.is_dir():
-        raise ParameterError("--report", str(report), "a folder")
     spec = CampaignSpec(
         objects=kw["objects"],
         strategy=strategies[0],
@@ -119,17 +139,108 @@ def binpick(as_json: bool, **kw: Any) -> None:
         table_kind=kw["table_kind"],
         use_load=not kw["no_load"],
     )
-    results = run_comparison(
-        replace(spec), strategies, cache=kw["cache"], workers=kw["workers"], progress=not as_json
+    # Every destination, before the first grasp: a campaign is never lost at the end.
+    report = kw["report_dir"]
+    folder, name = (report, "--report") if report is not None else (PARTIAL, "partial results")
+    check_report_dir(name, folder)
+    if kw["cache"] is not None:
+        if is_table_dir(kw["cache"]):
+            raise ParameterError("--cache", str(kw["cache"]), "a cache folder, not a table")
+        writable_dir("--cache", kw["cache"])
+    created = not folder.exists()
+    writable_dir(name, folder)
+    # One campaign per report folder: two would append to one journal.
+    try:
+        with exclusive_out_dir(folder, option=name, who="campaign", tidy=report is None):
+            _campaign(kw, as_json, spec, strategies, folder, name, report, created)
+    finally:
+        _tidy(folder, created)  # only if empty: a journal or results are never removed
+
+
+def _campaign(
+    kw: dict[str, Any],
+    as_json: bool,
+    spec: Any,
+    strategies: tuple[str, ...],
+    folder: Path,
+    name: str,
+    report: Path | None,
+    created: bool,
+) -> None:
+    """Run the campaign journaling into ``folder``, save it, say how it ended."""
+    from dataclasses import replace
+
+    from simplehands.errors import SimpleHandsError
+    from simplehands.tasks.binpick import run_comparison
+    from simplehands.tasks.binpick_journal import Journal, stop_on_signals
+
+    journal = Journal(
+        folder,
+        {"spec": spec.to_dict(), "strategies": list(strategies)},
+        resume=kw["resume"],
     )
-    interrupted = any(r.interrupted for r in results.values())
-    result = _result(results, kw["compare"] is not None)
-    saved = _save(results, report, interrupted, video=not kw["no_video"])
-    if saved is not None:
-        result["saved"] = str(saved)
-    emit(result, as_json, summary=_summary(results, spec, saved, interrupted))
+    with stop_on_signals() as signals:
+        try:
+            results = run_comparison(
+                replace(spec),
+                strategies,
+                cache=kw["cache"],
+                workers=kw["workers"],
+                progress=not as_json,
+                journal=journal,
+            )
+        except KeyboardInterrupt:
+            # Stopped before any trial (building or fitting the table): nothing to save.
+            journal.close()
+            _tidy(folder, created)
+            code = 128 + (signals[0] if signals else 2)
+            click.echo(
+                "simplehands: interrupted before the first trial; no attempt was made "
+                "(the table build resumes where it stopped when run again)",
+                err=True,
+            )
+            sys.exit(code)
+        interrupted = any(r.interrupted for r in results.values())
+        result = _result(results, kw["compare"] is not None)
+        journal.close()
+        try:
+            saved = _save(
+                results, folder, report is not None, interrupted, video=not kw["no_video"]
+            )
+        except OSError as exc:
+            raise SimpleHandsError(
+                f"{name}={str(folder)!r}: the report could not be written ({exc.strerror}); "
+                f"every attempt record is in {journal.path}"
+            ) from None
+        if not interrupted:
+            journal.remove()
+            _tidy(folder, created)
+        if saved is not None and (report is not None or interrupted):
+            result["saved"] = str(saved)
+        emit(result, as_json, summary=_summary(results, spec, saved, interrupted))
     if interrupted:
-        sys.exit(130)
+        n = sum(len(r.records) for r in results.values())
+        trials = sum(int(r.summary["trials"]) for r in results.values())
+        code = 128 + (signals[0] if signals else 2)
+        click.echo(
+            f"simplehands: interrupted: {n} attempt records ({trials} trials) saved in "
+            f"{folder / 'results.json'} and {journal.path}; run the same command with "
+            "--resume to finish the campaign",
+            err=True,
+        )
+        sys.exit(code)
+
+
+#: Where a campaign without ``--report`` keeps its journal (and, if interrupted, the
+#: results so far).
+PARTIAL = Path("binpick-partial")
+
+
+def _tidy(folder: Path, created: bool) -> None:
+    """Remove the journal folder if this run created it and left nothing in it."""
+    if created:
+        with contextlib.suppress(OSError):
+            folder.rmdir()
 
 
 def _result(results: dict[str, Any], compare: bool) -> dict[str, Any]:
@@ -147,17 +258,18 @@ def _result(results: dict[str, Any], compare: bool) -> dict[str, Any]:
 
 
 def _save(
-    results: dict[str, Any], report: Path | None, interrupted: bool, *, video: bool
+    results: dict[str, Any], folder: Path, report: bool, interrupted: bool, *, video: bool
 ) -> Path | None:
-    """Write the report where asked; after Ctrl-C without ``--report``, results.json here."""
-    from simplehands.tasks.binpick_report import write_report
+    """Write the report where asked; after an interrupt without ``--report``, results.json.
 
-    if report is not None:
-        return write_report(results, report, video=video and not interrupted)
+    Returns the file written (``None`` when there was nothing to write).
+    """
+    from simplehands.tasks.binpick_report import write_report, write_results
+
+    if report:
+        return write_report(results, folder, video=video and not interrupted)
     if interrupted:
-        from simplehands.tasks.binpick_report import write_results
-
-        return write_results(results, Path("binpick-partial"))
+        return write_results(results, folder)
     return None
 
 

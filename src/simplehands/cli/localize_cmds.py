@@ -2,34 +2,40 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
 import click
 
+from simplehands.cli.guard import SEED, BoundedInt, FiniteFloat
 from simplehands.cli.output import emit, json_option
 
 settings_options = [
     click.option(
-        "--neighbors", type=int, default=15, show_default=True, help="Neighbours that vote."
+        "--neighbors",
+        type=BoundedInt(1, 1000),
+        default=15,
+        show_default=True,
+        help="Neighbours that vote.",
     ),
     click.option(
         "--threshold",
-        type=float,
+        type=FiniteFloat(0.0, 1.0),
         default=0.9,
         show_default=True,
         help="Accept when the calibrated confidence is at least this.",
     ),
     click.option(
         "--position-tol",
-        type=float,
+        type=FiniteFloat(unit="m"),  # > 0: LocalizerSettings
         default=0.003,
         show_default=True,
         help="Pose-class tolerance on position, m.",
     ),
     click.option(
         "--angle-tol",
-        type=float,
+        type=FiniteFloat(unit="deg"),  # > 0: LocalizerSettings
         default=10.0,
         show_default=True,
         help="Pose-class tolerance on orientation, degrees.",
@@ -41,7 +47,7 @@ settings_options = [
     ),
     click.option(
         "--min-class-size",
-        type=int,
+        type=BoundedInt(-(2**63), 2**63 - 1),  # >= 1: LocalizerSettings
         default=5,
         show_default=True,
         help="Smallest pose class, in single-object grasps.",
@@ -95,11 +101,13 @@ def fit(table_dirs: tuple[Path, ...], out_file: Path, as_json: bool, **settings:
     """Fit a localizer on the grasp table(s) in TABLE_DIRS and save it to OUT.
 
     Several tables (measured and simulated, of one hand and object) are merged."""
+    from simplehands.cli.guard import writable_file
     from simplehands.localize.from_table import fit_table
     from simplehands.tables.importer import merge_tables
     from simplehands.tables.storage import load
 
     st = _settings(**settings)  # validated before any work
+    writable_file("--out", out_file)
     table, spec = merge_tables([load(d) for d in table_dirs])
     model = fit_table(table, spec, st)
     model.save(out_file)
@@ -123,13 +131,17 @@ def fit(table_dirs: tuple[Path, ...], out_file: Path, as_json: bool, **settings:
 @click.argument("model_file", type=click.Path(path_type=Path))
 @click.option(
     "--encoders",
-    type=float,
+    type=FiniteFloat(unit="rad"),
     multiple=True,
     help="Encoder value of one finger, rad; repeat once a finger: "
     "--encoders 0.9 --encoders 0.8 --encoders 1.0 (or use --batch FILE.csv).",
 )
-@click.option("--actuator", type=float, default=None, help="Actuator coordinate, rad.")
-@click.option("--load", type=float, default=None, help="Wrist load after the withdraw, N.")
+@click.option(
+    "--actuator", type=FiniteFloat(unit="rad"), default=None, help="Actuator coordinate, rad."
+)
+@click.option(
+    "--load", type=FiniteFloat(unit="N"), default=None, help="Wrist load after the withdraw, N."
+)
 @click.option(
     "--batch",
     "batch_file",
@@ -161,8 +173,11 @@ def predict(
     if batch_file is not None:
         if encoders:
             raise ParameterError("--encoders", list(encoders), "unset with --batch")
+        from simplehands.cli.guard import writable_file
         from simplehands.localize.batch import predict_batch
 
+        if out_file is not None:
+            writable_file("--out", out_file)
         result = predict_batch(load_model(model_file), batch_file, out_file)
         emit(
             result,
@@ -204,19 +219,19 @@ def predict(
 @_with(settings_options)
 @click.option(
     "--noise",
-    type=float,
+    type=FiniteFloat(0.0, math.pi, unit="rad"),
     default=0.0,
     show_default=True,
     help="Encoder noise std on the test table, rad.",
 )
 @click.option(
     "--resolution",
-    type=float,
+    type=FiniteFloat(0.0, math.pi, unit="rad"),
     default=0.0,
     show_default=True,
     help="Encoder quantization step on the test table, rad.",
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the noise.")
+@click.option("--seed", type=SEED, default=0, show_default=True, help="Seed of the noise.")
 @click.option(
     "--plot",
     "plot_dir",
@@ -246,6 +261,10 @@ def eval_(
     check_nonnegative("--noise", noise)
     check_nonnegative("--resolution", resolution)
     st = _settings(**settings)
+    if plot_dir is not None:
+        from simplehands.cli.guard import writable_dir
+
+        writable_dir("--plot", plot_dir)
     train, spec = load(train_dir)
     test, _ = load(test_dir)
     model = fit_table(train, spec, st)

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import click
 
+from simplehands.cli.guard import FRICTION, SEED, WORKERS, BoundedInt, FiniteFloat
 from simplehands.cli.output import emit, json_option
 
 
@@ -20,7 +21,7 @@ from simplehands.cli.output import emit, json_option
 )
 @click.option(
     "--workers",
-    type=int,
+    type=WORKERS,
     default=None,
     help="Local worker processes [default: CPU count]; 0 = in process.",
 )
@@ -34,11 +35,18 @@ from simplehands.cli.output import emit, json_option
     default=None,
     help="dynamic, kinematic, refine, bin_attempt, or a registered custom generator.",
 )
-@click.option("--samples", type=int, default=None, help="Number of grasps.")
-@click.option("--seed", type=int, default=None, help="Root seed.")
-@click.option("--chunk-size", type=int, default=None, help="Samples per part/task.")
-@click.option("--friction", type=float, default=None, help="Friction coefficient.")
-@click.option("--radius", type=float, default=None, help="Object radius override, m.")
+@click.option("--samples", type=BoundedInt(1, 10**8), default=None, help="Number of grasps.")
+@click.option("--seed", type=SEED, default=None, help="Root seed.")
+@click.option(
+    "--chunk-size", type=BoundedInt(1, 10**6), default=None, help="Samples per part/task."
+)
+@click.option("--friction", type=FRICTION, default=None, help="Friction coefficient.")
+@click.option(
+    "--radius",
+    type=FiniteFloat(0.0, 0.5, low_open=True, unit="m"),
+    default=None,
+    help="Object radius override, m.",
+)
 @click.option("--design", default=None, help="Hand design: default (Sec. 2) or bin (clutter).")
 @click.option(
     "--hand",
@@ -78,6 +86,10 @@ def build(
     from simplehands.tables.build import build_table
     from simplehands.tables.spec import TableSpec
 
+    if config is not None:
+        from simplehands.cli.guard import read_toml
+
+        read_toml("CONFIG", config)  # OSError, non-UTF-8 and bad TOML as one line
     spec = TableSpec.from_toml(config) if config is not None else TableSpec()
     if object_ is not None and objects is not None:
         raise ParameterError("--object", object_, "either --object or --objects, not both")
@@ -118,6 +130,17 @@ def build(
         friction=friction,
         object_overrides=overrides,
     )
+    from simplehands.cli.guard import writable_dir
+
+    # Options that would be silently ignored are refused: they say the user meant else.
+    for flag, given in (("--shake", shake), ("--sweep", sweep)):
+        if given and spec.scene != "bin":
+            raise ParameterError(flag, True, f"the bin scene (--scene bin), not {spec.scene!r}")
+    if scheduler is not None and workers is not None:
+        raise ParameterError(
+            "--workers", workers, "no --workers with --scheduler (the cluster has its own)"
+        )
+    writable_dir("--out", out_dir.parent)  # its lock and staging folder live there
     report = build_table(
         spec,
         out_dir,
@@ -166,11 +189,13 @@ def plot(table_dir: Path, out_file: Path) -> None:
     """Scatter the table in encoder space, coloured by final pose class (Fig. 11b);
     a dynamic Barrett table: Fig. 10 (resting poses, outliers, one grasp per cluster)."""
     from simplehands._atomic import check_figure_path
+    from simplehands.cli.guard import writable_file
     from simplehands.localize.table_classes import table_classes
     from simplehands.plots.table import plot_table_classes
     from simplehands.tables.storage import load, load_metadata
 
     check_figure_path(out_file, "--out")
+    writable_file("--out", out_file)
     if load_metadata(table_dir)["spec"].get("generator") == "barrett-dynamic":
         from simplehands.cli.sim_grasp import _prepare_gl
 
@@ -181,7 +206,6 @@ def plot(table_dir: Path, out_file: Path) -> None:
         click.echo(f"wrote {out_file}")
         return
 
-    check_figure_path(out_file, "--out")
     table, spec = load(table_dir)
     found = table_classes(table, spec)
     title = f"{spec.objects}, {spec.scene} scene, {spec.generator}: {found.n_classes} classes"

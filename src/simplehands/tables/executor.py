@@ -35,6 +35,7 @@ from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from typing import Any
 
+from simplehands._sigint import ignore_sigint, workers_ignore_sigint
 from simplehands.errors import ParameterError, SimpleHandsError
 
 EXECUTORS = ("auto", "inline", "processes", "dask")
@@ -81,7 +82,9 @@ def choose_executor(
 def process_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
     """A pool of ``workers`` spawned processes (MuJoCo and threads do not fork well)."""
     ctx = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=max(workers, 1), mp_context=ctx)
+    pool = ProcessPoolExecutor(
+        max_workers=max(workers, 1), mp_context=ctx, initializer=ignore_sigint
+    )
     try:
         yield pool
     except BaseException:
@@ -180,14 +183,16 @@ def _run_dask(
 
     cluster = None
     if scheduler is None:
-        cluster = LocalCluster(
-            n_workers=workers or cpu_count(),
-            threads_per_worker=1,  # MuJoCo episodes hold the GIL between steps
-            processes=True,
-            # A random port: a fixed one collides with any other cluster on the machine.
-            dashboard_address=":0",
-            silence_logs=logging.ERROR,
-        )
+        with workers_ignore_sigint():  # Ctrl-C is the client's: no worker tracebacks
+            cluster = LocalCluster(
+                n_workers=workers or cpu_count(),
+                threads_per_worker=1,  # MuJoCo episodes hold the GIL between steps
+                processes=True,
+                # A random port: a fixed one collides with any other cluster on the machine.
+                dashboard_address=":0",
+                # A task error is raised again here, as one line: the worker need not log it.
+                silence_logs=logging.CRITICAL,
+            )
         client = Client(cluster)
     else:
         try:
