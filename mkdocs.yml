@@ -48,6 +48,7 @@ nav:
       - Bin picking (Sec. 1.1): guide/binpick.md
       - Section 3 (Barrett hand, mug): guide/section3.md
       - Performance: guide/performance.md
+      - Reliability: guide/reliability.md
       - Reproducing the paper: guide/reproduce.md
       - Command line: guide/cli.md
       - Development: guide/development.md

@@ -284,7 +284,8 @@ def test_ctrl_c_during_a_dask_build_is_one_line_and_resumable(tmp_path: Path) ->
     ctrl_c(proc)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130 and "Traceback" not in err, err
-    assert stderr_lines(err) == ["simplehands: aborted"]
+    (line,) = stderr_lines(err)  # one line, with the resume hint
+    assert line.startswith("simplehands: interrupted") and "--resume" in line, line
     kept = len(list(out.glob("part-*")))
     done = run_cli(*args, "--resume", "--json", cwd=tmp_path)
     assert done.returncode == 0, done.stderr

@@ -155,7 +155,7 @@ def build_table(
                 scheduler=scheduler,
                 executor=kind,
                 keys=[f"chunk-{spec.digest}-{chunk}" for chunk in todo],
-                # Dask workers post one event per finished grasp (chunk.PROGRESS_TOPIC).
+                # Workers (pool or Dask) post one event per finished grasp (PROGRESS_TOPIC).
                 events=(PROGRESS_TOPIC, lambda event: on_sample(int(event[1]["chunk"]))),
             )
     finally:

@@ -8,7 +8,6 @@ workers, or the order in which chunks run. Dask only maps :func:`run_chunk`.
 from __future__ import annotations
 
 import importlib
-import sys
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -107,17 +106,13 @@ def generate_chunk(
     return rows_to_table(rows, table_metadata(spec))
 
 
-def _dask_reporter(chunk: int) -> Callable[[], None] | None:
-    """Inside a Dask worker: a callback that posts one progress event per sample."""
-    if "distributed" not in sys.modules:
-        return None
-    from distributed import get_worker
+def _reporter(chunk: int) -> Callable[[], None] | None:
+    """In a worker (pool or Dask): a callback that posts one progress event a sample."""
+    from simplehands.tables.executor import in_worker, post_event
 
-    try:
-        worker = get_worker()
-    except ValueError:  # not running in a worker
+    if not in_worker():
         return None
-    return lambda: worker.log_event(PROGRESS_TOPIC, {"chunk": chunk})
+    return lambda: post_event(PROGRESS_TOPIC, {"chunk": chunk}) and None
 
 
 def run_chunk(
@@ -129,13 +124,14 @@ def run_chunk(
 ) -> dict[str, Any]:
     """The task Dask maps: build chunk ``chunk``, write its part, return a summary.
 
-    Only the summary travels back to the client; the rows stay in the part file. On a
-    Dask worker each finished sample also posts a :data:`PROGRESS_TOPIC` event, so the
-    client's progress moves grasp by grasp; ``on_sample`` does that in-process.
+    Only the summary travels back to the client; the rows stay in the part file. In a
+    worker (pool or Dask) each finished sample also posts a :data:`PROGRESS_TOPIC`
+    event (:func:`~simplehands.tables.executor.post_event`), so the client's progress
+    moves grasp by grasp; ``on_sample`` does that in-process.
     """
     spec = TableSpec.from_dict(spec_dict)
     t0 = time.perf_counter()
-    table = generate_chunk(spec, chunk, on_sample=on_sample or _dask_reporter(chunk))
+    table = generate_chunk(spec, chunk, on_sample=on_sample or _reporter(chunk))
     write_part(Path(out_dir), chunk, table)
     return {
         "chunk": chunk,

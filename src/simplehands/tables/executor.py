@@ -20,6 +20,10 @@ results come back as small summaries. Three executors run them:
     cluster only adds its start-up (seconds) to what a process pool does, so ``auto``
     never picks it; it pays where the work spreads over machines.
 
+A job may report progress from inside with :func:`post_event`: on a pool the event
+travels back through a queue, on Dask through the worker's event log; either way the
+``events`` handler of :func:`map_jobs` receives ``(time, payload)`` in this process.
+
 Jobs are pure functions of their arguments (a table chunk depends only on the spec
 and its index), so the executor never changes a result, only where it is computed.
 """
@@ -29,6 +33,9 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import os
+import sys
+import threading
+import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -41,6 +48,52 @@ from simplehands.errors import ParameterError, SimpleHandsError
 EXECUTORS = ("auto", "inline", "processes", "dask")
 #: Pool restarts after dead workers before a build gives up.
 MAX_RESTARTS = 3
+
+#: In a pool worker started with an event queue: where :func:`post_event` puts events.
+_EVENT_QUEUE: Any = None
+
+
+def _init_worker(events: Any) -> None:
+    """Pool worker initializer: Ctrl-C is the parent's; events go to ``events``."""
+    global _EVENT_QUEUE
+    ignore_sigint()
+    _EVENT_QUEUE = events
+
+
+def post_event(topic: str, payload: dict[str, Any]) -> bool:
+    """From inside a job, send ``payload`` under ``topic`` to the process that maps it.
+
+    Returns whether there was anyone to send it to (a pool started with ``events``,
+    or a Dask worker); in this process (``inline``) it does nothing.
+    """
+    if _EVENT_QUEUE is not None:
+        _EVENT_QUEUE.put((topic, time.time(), payload))
+        return True
+    if "distributed" in sys.modules:
+        from distributed import get_worker
+
+        try:
+            worker = get_worker()
+        except ValueError:  # not running in a worker
+            return False
+        worker.log_event(topic, payload)
+        return True
+    return False
+
+
+def in_worker() -> bool:
+    """Whether :func:`post_event` would reach a parent (a pool or Dask worker)."""
+    if _EVENT_QUEUE is not None:
+        return True
+    if "distributed" not in sys.modules:
+        return False
+    from distributed import get_worker
+
+    try:
+        get_worker()
+    except ValueError:
+        return False
+    return True
 
 
 def cpu_count() -> int:
@@ -79,11 +132,12 @@ def choose_executor(
 
 
 @contextmanager
-def process_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
-    """A pool of ``workers`` spawned processes (MuJoCo and threads do not fork well)."""
+def process_pool(workers: int, events: Any = None) -> Iterator[ProcessPoolExecutor]:
+    """A pool of ``workers`` spawned processes (MuJoCo and threads do not fork well);
+    their :func:`post_event` calls go to the queue ``events`` (a spawn-context queue)."""
     ctx = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(
-        max_workers=max(workers, 1), mp_context=ctx, initializer=ignore_sigint
+        max_workers=max(workers, 1), mp_context=ctx, initializer=_init_worker, initargs=(events,)
     )
     try:
         yield pool
@@ -119,8 +173,9 @@ def map_jobs(
     keys : sequence of str, optional
         Dask task keys (unique per job), so that a resubmitted build reuses them.
     events : (topic, handler), optional
-        On Dask, ``handler(event)`` for every event the workers log under ``topic``
-        (progress within a job); the other executors ignore it.
+        ``handler((time, payload))`` in this process for every :func:`post_event` of
+        ``topic`` from a job on the pool or on Dask (progress within a job); inline
+        jobs post nothing.
 
     Returns
     -------
@@ -135,7 +190,7 @@ def map_jobs(
             on_result(fn(*job))
     elif kind == "processes":
         n = cpu_count() if workers is None else workers
-        _run_processes(fn, list(jobs), on_result, max(min(n, len(jobs)), 1))
+        _run_processes(fn, list(jobs), on_result, max(min(n, len(jobs)), 1), events)
     else:
         _run_dask(fn, list(jobs), on_result, workers, scheduler, keys, events)
     return kind
@@ -146,10 +201,40 @@ def _run_processes(
     jobs: list[tuple[Any, ...]],
     on_result: Callable[[Any], None],
     workers: int,
+    events: tuple[str, Callable[[Any], None]] | None = None,
+) -> None:
+    queue = listener = None
+    if events is not None:
+        topic, handler = events
+        queue = multiprocessing.get_context("spawn").Queue()
+
+        def listen() -> None:
+            # Until the sentinel: hand each event of ``topic`` to the handler, as
+            # Dask does (``(time, payload)``), from this thread.
+            while (item := queue.get()) is not None:
+                if item[0] == topic:
+                    handler((item[1], item[2]))
+
+        listener = threading.Thread(target=listen, name="simplehands-events", daemon=True)
+        listener.start()
+    try:
+        _run_pools(fn, jobs, on_result, workers, queue)
+    finally:
+        if queue is not None and listener is not None:
+            queue.put(None)
+            listener.join(timeout=5.0)
+
+
+def _run_pools(
+    fn: Callable[..., Any],
+    jobs: list[tuple[Any, ...]],
+    on_result: Callable[[Any], None],
+    workers: int,
+    queue: Any,
 ) -> None:
     todo = dict(enumerate(jobs))
     for _ in range(MAX_RESTARTS + 1):
-        with process_pool(min(workers, len(todo))) as pool:
+        with process_pool(min(workers, len(todo)), queue) as pool:
             futures: dict[Future[Any], int] = {pool.submit(fn, *job): i for i, job in todo.items()}
             broken = False
             pending = set(futures)

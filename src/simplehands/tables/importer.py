@@ -229,6 +229,8 @@ def merge_tables(tables: list[tuple[pa.Table, TableSpec]]) -> tuple[pa.Table, Ta
     """
     if not tables:
         raise ParameterError("tables", 0, "at least one table")
+    if len(tables) == 1:
+        return tables[0]  # nothing to merge: the table as stored
     first_t, first_s = tables[0]
     digests = {d for t, _ in tables for d in t.column("hand_digest").to_pylist()}
     if len(digests) != 1:
