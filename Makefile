@@ -30,7 +30,9 @@ pytest: install
 	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/pytest -q --durations=25
 
 # The docs site (mkdocs.yml), built strict: a broken link or reference fails it.
+# docs/results/ is regenerated from benchmarks/results/*.json first, so it cannot drift.
 docs: install
+	$(BIN)/python benchmarks/results_pages.py
 	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --quiet --site-dir site
 
 test: lint typecheck docs pytest

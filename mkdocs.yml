@@ -76,4 +76,11 @@ nav:
       - tasks: reference/tasks.md
       - Command line: reference/cli.md
   - Results:
-      - Benchmarks: results/benchmarks.md
+      - results/index.md
+      - bench_bin_table: results/bench_bin_table.md
+      - bench_startup: results/bench_startup.md
+      - bench_overhead: results/bench_overhead.md
+      - bench_phases: results/bench_phases.md
+      - bench_scaling: results/bench_scaling.md
+      - bench_mesh: results/bench_mesh.md
+      - Benchmarks (pasted): results/benchmarks.md

@@ -34,6 +34,7 @@ import mujoco
 import numpy as np
 
 import simplehands
+from _provenance import provenance
 from simplehands.hands.simple_hand import bin_hand
 from simplehands.sim import BIN_FRICTION
 from simplehands.tables.chunk import resolve_generator, sample_rng
@@ -118,6 +119,7 @@ def main(argv: list[str] | None = None) -> None:
 def _write(args: argparse.Namespace, results: list[dict[str, Any]], wall: float) -> None:
     doc = {
         "benchmark": "bench_bin_table",
+        "provenance": provenance(),
         "label": args.label,
         "source": inspect.getsourcefile(simplehands),
         "machine": {

@@ -26,6 +26,8 @@ from typing import Any
 
 import numpy as np
 
+from _provenance import provenance
+
 RADIUS = 0.025  # m: a 5 cm part
 
 
@@ -167,6 +169,7 @@ def main(argv: list[str] | None = None) -> None:
         print(json.dumps(row), flush=True)
         doc = {
             "benchmark": "bench_mesh",
+            "provenance": provenance(),
             "faces": len(mesh.faces),
             "machine": {"platform": platform.platform(), "load_before": os.getloadavg()},
             "results": rows,

@@ -23,6 +23,8 @@ import time
 
 import numpy as np
 
+from _provenance import provenance
+
 
 def cup_surface(mug: object, n: int) -> tuple[np.ndarray, np.ndarray]:
     """A closed triangle surface of the polygonal cup (the mug without its handle)."""
@@ -72,6 +74,8 @@ def main() -> dict[str, object]:
     t_coacd = time.perf_counter() - t0
     v_coacd = sum(float(trimesh.convex.convex_hull(p[0]).volume) for p in parts)
     result = {
+        "benchmark": "bench_mug_decomposition",
+        "provenance": provenance(),
         "machine": platform.platform(),
         "watertight_surface": bool(surface.is_watertight),
         "exact": {

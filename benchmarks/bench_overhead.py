@@ -27,6 +27,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from _provenance import provenance
 from simplehands.geometry import make_object, parse_object_counts
 from simplehands.hands import SimpleHandSpec
 from simplehands.sim import SceneSpec, physics_for, run_grasp
@@ -78,6 +79,7 @@ def main(argv: list[str] | None = None) -> None:
     bin10 = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:10"))
     doc = {
         "benchmark": "bench_overhead",
+        "provenance": provenance(),
         "label": args.label,
         "machine": {
             "platform": platform.platform(),

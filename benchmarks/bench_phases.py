@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from _provenance import provenance
 from simplehands.geometry import parse_object_counts
 from simplehands.hands.simple_hand import bin_hand
 from simplehands.sim import BIN_FRICTION, SceneSpec, bin_episode, close, reach, withdraw
@@ -63,6 +64,7 @@ def main(argv: list[str] | None = None) -> None:
     total = sum(steps.values())
     doc = {
         "benchmark": "bench_phases",
+        "provenance": provenance(),
         "grasps": args.grasps,
         "machine": {"platform": platform.platform(), "load_before": os.getloadavg()},
         "phases": {

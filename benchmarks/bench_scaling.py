@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from _provenance import provenance
 from simplehands.hands.simple_hand import bin_hand
 from simplehands.sim import BIN_FRICTION
 from simplehands.tables.build import build_table
@@ -65,6 +66,7 @@ def main(argv: list[str] | None = None) -> None:
     two = statistics.median(r["seconds"] for r in runs if r["workers"] == 2)
     doc = {
         "benchmark": "bench_scaling",
+        "provenance": provenance(),
         "samples": args.samples,
         "machine": {"platform": platform.platform(), "cpus": os.cpu_count()},
         "runs": runs,

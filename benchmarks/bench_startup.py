@@ -28,6 +28,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from _provenance import provenance
+
 HERE = Path(__file__).resolve().parent
 SRC = HERE.parent / "src"
 
@@ -111,6 +113,7 @@ def main(argv: list[str] | None = None) -> None:
             cpus[name].append(cpu)
     doc: dict[str, Any] = {
         "benchmark": "bench_startup",
+        "provenance": provenance(),
         "command": "table build --scene bin --objects cylinder:10 --design bin --shake "
         "--sweep --samples 40 (default workers)",
         "machine": {
