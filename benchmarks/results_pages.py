@@ -66,6 +66,18 @@ def _is_records(v: Any) -> bool:
     return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
 
 
+def _is_keyed(v: Any) -> bool:
+    """A dict of two or more flat dicts (per-phase or per-case figures): one table."""
+    return (
+        isinstance(v, dict)
+        and len(v) >= 2
+        and all(
+            isinstance(x, dict) and x and not any(isinstance(y, dict) for y in x.values())
+            for x in v.values()
+        )
+    )
+
+
 def _table(header: list[str], rows: list[list[str]]) -> list[str]:
     lines = ["| " + " | ".join(_cell(h) for h in header) + " |"]
     lines.append("|" + "---|" * len(header))
@@ -101,7 +113,10 @@ def _section(rel: str, doc: dict[str, Any]) -> list[str]:
     lines = [f"## `{rel}`", ""]
     lines += [*_table(["run", ""], _provenance(doc)), ""]
     body = {k: v for k, v in doc.items() if k not in ("benchmark", "provenance", "machine")}
-    records = {k: v for k, v in body.items() if _is_records(v)}
+    keyed = {k: v for k, v in body.items() if _is_keyed(v)}
+    # A dict of flat dicts becomes a list of records keyed by its first column.
+    records = {k: [{k: n} | x for n, x in v.items()] for k, v in keyed.items()}
+    records |= {k: v for k, v in body.items() if _is_records(v)}
     flat = _flatten({k: v for k, v in body.items() if k not in records})
     if flat:
         lines += [*_table(["figure", "value"], [[k, _fmt(v)] for k, v in flat.items()]), ""]

@@ -131,3 +131,20 @@ def test_provenance_records_command_commit_machine_and_date(
     assert abs((datetime.datetime.now(datetime.UTC) - date).total_seconds()) < 60
     assert len(p["load_average"]) == 3 and p["cpus"] >= 1
     assert p["platform"] and p["python"].count(".") == 2
+
+
+def test_figures_become_tables(tmp_path: Path) -> None:
+    doc = {
+        "benchmark": "bench_x",
+        "phases": {"drop": {"steps": 500, "share": 0.125}, "close": {"steps": 1200.0}},
+        "runs": [{"workers": 1, "seconds": 2.5}, {"workers": 2, "seconds": 1.25}],
+        "long": list(range(7)),
+        "short": [1.0, 2.0],
+    }
+    (tmp_path / "x.json").write_text(json.dumps(doc))
+    page = rp.render(tmp_path)["bench_x.md"]
+    assert "| phases | steps | share |\n|---|---|---|\n| drop | 500 | 0.125 |\n" in page
+    assert "| close | 1200 |  |" in page  # a missing figure is an empty cell, not a zero
+    assert "| workers | seconds |\n|---|---|\n| 1 | 2.5 |\n| 2 | 1.25 |" in page
+    assert "| long | 7 values (in the JSON) |" in page and "| short | [1, 2] |" in page
+    assert "No script `benchmarks/bench_x.py`" in page
