@@ -56,8 +56,10 @@ def provenance() -> dict[str, Any]:
     Returns
     -------
     dict
-        ``command`` (this process's command line), ``commit`` (``git rev-parse HEAD``,
-        ``+dirty`` if tracked files differ from it; None outside git), ``platform``,
+        ``command`` (this process's command line), ``commit`` (``git rev-parse HEAD`` of
+        the checkout holding the script, ``+dirty`` if tracked files differ from it; None
+        outside git: a script that imports another checkout's ``simplehands``, such as a
+        baseline, records which in its own ``source`` field), ``platform``,
         ``cpu_model``, ``cpus``, ``python``, ``load_average`` (1, 5 and 15 minutes, when this
         is called: the machine is shared) and ``date_utc`` (ISO 8601).
     """
