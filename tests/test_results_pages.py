@@ -136,6 +136,7 @@ def test_provenance_records_command_commit_machine_and_date(
 def test_figures_become_tables(tmp_path: Path) -> None:
     doc = {
         "benchmark": "bench_x",
+        "machine": "Linux-z",  # bench_mug_decomposition writes the platform string alone
         "phases": {"drop": {"steps": 500, "share": 0.125}, "close": {"steps": 1200.0}},
         "runs": [{"workers": 1, "seconds": 2.5}, {"workers": 2, "seconds": 1.25}],
         "long": list(range(7)),
@@ -148,3 +149,4 @@ def test_figures_become_tables(tmp_path: Path) -> None:
     assert "| workers | seconds |\n|---|---|\n| 1 | 2.5 |\n| 2 | 1.25 |" in page
     assert "| long | 7 values (in the JSON) |" in page and "| short | [1, 2] |" in page
     assert "No script `benchmarks/bench_x.py`" in page
+    assert "| machine | Linux-z |" in page
