@@ -65,6 +65,7 @@ def run(strategy: str, samples: int, seed: int) -> dict[str, Any]:
     # The spec names its generator (bin_attempt here, a module:function in 6544049).
     fn = resolve_generator(spec.generator)
     cpu, steps, held, status, bins = [], [], [], [], []
+    enc: list[Any] = []
     for i in range(samples):
         t0 = time.process_time()
         row = fn(spec, i, rng=sample_rng(spec.seed, i))
@@ -73,6 +74,7 @@ def run(strategy: str, samples: int, seed: int) -> dict[str, Any]:
         held.append(row["n_held"])
         status.append(row["status"])
         bins.append(row["bin_seed"])
+        enc.append(row.get("encoders"))  # after the withdraw; None where not recorded
     h = np.minimum(np.array(held), 2)
     counts = {str(k): int(np.sum(h == k)) for k in range(3)}
     return {
@@ -87,7 +89,14 @@ def run(strategy: str, samples: int, seed: int) -> dict[str, Any]:
             name: wilson(counts[k], samples) for name, k in (("0", "0"), ("1", "1"), ("2+", "2"))
         },
         "status_counts": {s: status.count(s) for s in sorted(set(status))},
-        "rows": {"bin_seed": bins, "n_held": held, "status": status},
+        "rows": {
+            "bin_seed": bins,
+            "n_held": held,
+            "status": status,
+            "steps": steps,
+            "cpu": cpu,
+            "encoders": enc,
+        },
     }
 
 

@@ -346,8 +346,9 @@ def _settle(runner: Runner, ep: EpisodeSpec, start: float) -> bool:
             return det.update(t, joint, math.inf)  # moving: the objects cannot matter
         # NaN marks an object not touching the hand at either sample: not counted.
         s3 = np.fmax(step[h:] * step[h:], 0.0).reshape(-1, 3)  # fmax(NaN, 0) = 0
-        linear = math.sqrt(float(s3.sum(axis=1).max())) / dt
-        return det.update(t, joint, linear)
+        r2 = s3.sum(axis=1)  # row 0: the palm, then the objects
+        linear = math.sqrt(float(r2.max())) / dt
+        return det.update(t, joint, linear, math.sqrt(float(r2[0])) / dt)
 
     return runner.run_until(done, start - ph.time + ep.settle.timeout)
 

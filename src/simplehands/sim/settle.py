@@ -4,6 +4,11 @@ Frictionless objects never come to rest (a sphere squeezed out of the hand slide
 frictionless floor for ever, FACTS.md), so settling is judged on the hand and on what
 it touches: every finger and actuator speed, the wrist speed, and the speed of every
 object in contact with the hand must stay under their thresholds for a dwell time.
+
+A part held in a still hand can keep spinning about its axis, or one touching the
+fingers from outside can keep rolling, for longer than the timeout; what a grasp
+reports (the encoders, the palm pose, what the still hand holds) no longer changes.
+So the hand alone being still for the longer ``hand_dwell`` also ends the wait.
 The detector is sampled once per control chunk; it never looks at MuJoCo itself.
 """
 
@@ -11,7 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from simplehands.errors import check_positive
+from simplehands.errors import ParameterError, check_positive
 
 
 @dataclass(frozen=True, slots=True)
@@ -26,6 +31,9 @@ class SettleCriteria:
         Largest wrist speed and touching-object speed counted as still.
     dwell : float, s
         How long everything must stay still.
+    hand_dwell : float, s
+        How long the hand alone (joints and wrist) must stay still when a touching
+        object still moves; one above ``timeout`` waits for the objects as well.
     timeout : float, s
         Give up after this long (the episode's status becomes ``timeout``).
     """
@@ -34,10 +42,15 @@ class SettleCriteria:
     linear_speed: float = 0.002  # (tuned) 2 mm/s
     dwell: float = 0.12  # (tuned) three 40 ms control chunks
     timeout: float = 2.0  # (tuned) a grasp settles in well under a second
+    # (tuned) ten 40 ms chunks: at 0.02 rad/s the encoders move < 8 mrad over it, and
+    # the measured creep of a still hand is far less (docs/guide/performance.md)
+    hand_dwell: float = 0.4
 
     def __post_init__(self) -> None:
-        for name in ("joint_speed", "linear_speed", "dwell", "timeout"):
+        for name in ("joint_speed", "linear_speed", "dwell", "timeout", "hand_dwell"):
             object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+        if self.hand_dwell < self.dwell:
+            raise ParameterError("hand_dwell", self.hand_dwell, f"at least dwell={self.dwell!r}")
 
 
 @dataclass(slots=True)
@@ -55,18 +68,40 @@ class SettleDetector:
     criteria: SettleCriteria
     start: float
     _still_since: float | None = field(default=None, init=False)
+    _hand_still_since: float | None = field(default=None, init=False)
 
-    def update(self, time: float, joint_speed: float, linear_speed: float) -> bool:
-        """Record the maximum speeds at ``time``; True once settled for the dwell time."""
+    def update(
+        self,
+        time: float,
+        joint_speed: float,
+        linear_speed: float,
+        hand_linear_speed: float | None = None,
+    ) -> bool:
+        """Record the maximum speeds at ``time``; True once settled.
+
+        ``linear_speed`` covers the wrist and the touching objects;
+        ``hand_linear_speed`` the wrist alone (default: ``linear_speed``). Settled:
+        everything still for ``dwell``, or the hand still for ``hand_dwell``.
+        """
         c = self.criteria
         if time < self.start:
             return False
+        hand = linear_speed if hand_linear_speed is None else hand_linear_speed
+        if joint_speed <= c.joint_speed and hand <= c.linear_speed:
+            if self._hand_still_since is None:
+                self._hand_still_since = time
+        else:
+            self._hand_still_since = None
         if joint_speed <= c.joint_speed and linear_speed <= c.linear_speed:
             if self._still_since is None:
                 self._still_since = time
-            return time - self._still_since >= c.dwell - 1e-12
-        self._still_since = None
-        return False
+        else:
+            self._still_since = None
+        eps = 1e-12
+        if self._still_since is not None and time - self._still_since >= c.dwell - eps:
+            return True
+        since = self._hand_still_since
+        return since is not None and time - since >= c.hand_dwell - eps
 
     def timed_out(self, time: float) -> bool:
         """True once the window has been open for longer than the timeout."""
