@@ -159,3 +159,17 @@ def test_threads_get_their_own_state_and_the_same_answers() -> None:
     with ThreadPoolExecutor(max_workers=2) as pool:
         outs = list(pool.map(lambda _: run_grasp(hand, scene, rng=rng()), range(4)))
     assert all(o.same_physics(serial) for o in outs)
+
+
+def test_the_hand_dwell_only_ever_ends_a_phase_sooner() -> None:
+    # The still-hand rule adds a way to end a settle phase; it never delays one, so a
+    # grasp with it takes at most the steps of the same grasp without it (structure,
+    # not a chaotic outcome: the two runs are identical until the rule first fires).
+    scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:4"))
+    wait = EpisodeSpec(settle=SettleCriteria(hand_dwell=5.0))  # above the 2 s timeout
+    for seed in (0, 1, 2):
+        quick = run_grasp(SimpleHandSpec(), scene, rng=rng(seed))
+        slow = run_grasp(SimpleHandSpec(), scene, rng=rng(seed), episode=wait)
+        assert quick.steps <= slow.steps
+        if quick.steps == slow.steps:
+            assert np.array_equal(quick.encoders, slow.encoders)
