@@ -128,3 +128,46 @@ def test_ctrl_c_prints_and_saves_the_results_so_far(
     assert "interrupted: the results so far" in result.output
     saved = json.loads((tmp_path / "binpick-partial" / "results.json").read_text())
     assert len(saved["plain"]["records"]) == 2 and saved["plain"]["interrupted"]
+
+
+@pytest.mark.parametrize("cmd", [("binpick",), ("sim", "bin"), ("sim", "export", "--out", "x.xml")])
+def test_unknown_hand_is_one_line_exit_2(
+    cmd: tuple[str, ...], capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main([*cmd, "--hand", "nope"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--hand" in err and "paper-bin" in err
+
+
+def test_sim_bin_json_shows_the_resolved_design() -> None:
+    code, out = invoke(
+        "sim",
+        "bin",
+        "--objects",
+        "cylinder:2",
+        "--hand",
+        "bin",
+        "--hand-friction",
+        "0.5",
+        "--scene-friction",
+        "0.1",
+        "--json",
+    )
+    assert code == 0, out
+    r = json.loads(out)
+    assert r["design"]["name"] == "bin" and r["design"]["reach_depth"] == 0.02
+    assert r["design"]["hand"]["friction"] == 0.5 and r["hand"]["n_fingers"] == 5
+    assert r["scene"]["friction"] == 0.1
+
+
+@pytest.mark.parametrize("cmd", [("demo", "--no-binpick"), ("table", "build", "--out", "t")])
+def test_unknown_hand_elsewhere_is_one_line_exit_2(
+    cmd: tuple[str, ...], capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main([*cmd, "--hand", "nope"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--hand" in err

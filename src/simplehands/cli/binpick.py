@@ -68,7 +68,24 @@ JSON_KEYS = (
     help="Localize from the encoders and actuator only, not the wrist load.",
 )
 @click.option("--threshold", type=float, default=0.9, show_default=True, help="Accept threshold.")
-@click.option("--friction", type=float, default=None, help="Contact friction (scene default).")
+@click.option(
+    "--hand",
+    "hand_name",
+    default="bin",
+    show_default=True,
+    help="Hand design: bin, paper-bin, simple or FILE.toml (spec, episode, sensing).",
+)
+@click.option(
+    "--hand-friction", type=float, default=None, help="Hand friction [default: the design's]."
+)
+@click.option(
+    "--scene-friction",
+    "--friction",
+    "friction",
+    type=float,
+    default=None,
+    help="Friction of the parts and the bin [default: 0.1].",
+)
 @click.option("--workers", type=int, default=None, help="Worker processes (default: none).")
 @click.option(
     "--cache",
@@ -106,7 +123,13 @@ def binpick(as_json: bool, **kw: Any) -> None:
     report = kw["report_dir"]
     if report is not None and report.exists() and not report.is_dir():
         raise ParameterError("--report", str(report), "a folder")
+    from simplehands.hands.registry import resolve_hand
+
+    design = resolve_hand(kw["hand_name"])
+    if kw["hand_friction"] is not None:
+        design = design.with_hand(friction=kw["hand_friction"])
     spec = CampaignSpec(
+        hand=design,
         objects=kw["objects"],
         strategy=strategies[0],
         trials=kw["trials"],
@@ -117,7 +140,7 @@ def binpick(as_json: bool, **kw: Any) -> None:
         friction=kw["friction"],
         picks_per_bin=kw["picks_per_bin"],
         table_kind=kw["table_kind"],
-        use_load=not kw["no_load"],
+        use_load=False if kw["no_load"] else None,
     )
     results = run_comparison(
         replace(spec), strategies, cache=kw["cache"], workers=kw["workers"], progress=not as_json
@@ -166,7 +189,10 @@ def _summary(results: dict[str, Any], spec: Any, saved: Path | None, interrupted
 
     first = next(iter(results.values()))
     lines = [
-        f"bin picking: {spec.objects}, {spec.trials} trials, budget {spec.attempts} "
+        f"bin picking: hand {spec.design['name']} ({spec.design['hand']['n_fingers']} fingers,"
+        f" friction {spec.design['hand']['friction']:g}, "
+        f"{'wrist load' if spec.use_load else 'encoders only'}), "
+        f"{spec.objects}, {spec.trials} trials, budget {spec.attempts} "
         f"attempts, seed {spec.seed}; table {first.table['samples']} grasps "
         f"({first.table['pose_classes']} pose classes)",
         format_table(results_table(results)),

@@ -39,8 +39,22 @@ DEMO_TABLE_SAMPLES = 300  # one mixed table serves every strategy
     help="Table cache folder (default ~/.cache/simplehands/tables).",
 )
 @click.option("--no-binpick", is_flag=True, help="Only the Section-2 figures.")
+@click.option(
+    "--hand",
+    "hand_name",
+    default="bin",
+    show_default=True,
+    help="Bin-picking hand: bin, paper-bin, simple or FILE.toml.",
+)
 @json_option
-def demo(out_dir: Path, workers: int, cache: Path | None, no_binpick: bool, as_json: bool) -> None:
+def demo(
+    out_dir: Path,
+    workers: int,
+    cache: Path | None,
+    no_binpick: bool,
+    hand_name: str,
+    as_json: bool,
+) -> None:
     """Reproduce Section 2 into OUT, then compare the bin-picking strategies (OUT/binpick)."""
     if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
         os.environ["MUJOCO_GL"] = "egl"
@@ -52,6 +66,9 @@ def demo(out_dir: Path, workers: int, cache: Path | None, no_binpick: bool, as_j
 
     if workers < 0:
         raise ParameterError("--workers", workers, "an integer >= 0")
+    from simplehands.hands.registry import resolve_hand
+
+    resolve_hand(hand_name)  # a bad --hand fails before the figures are made
     t0 = time.perf_counter()
     summary = reproduce_all(out_dir)
     text = [_summary_text(summary, out_dir)]
@@ -62,6 +79,7 @@ def demo(out_dir: Path, workers: int, cache: Path | None, no_binpick: bool, as_j
         from simplehands.tasks.binpick_strategy import STRATEGIES
 
         spec = CampaignSpec(
+            hand=hand_name,
             objects=DEMO_OBJECTS,
             trials=DEMO_TRIALS,
             attempts=DEMO_ATTEMPTS,
@@ -74,7 +92,8 @@ def demo(out_dir: Path, workers: int, cache: Path | None, no_binpick: bool, as_j
         report = write_report(
             results,
             out_dir / "binpick",
-            header=f"simplehands demo: {spec.objects}, {spec.trials} trials, budget "
+            header=f"simplehands demo: hand {spec.design['name']}, {spec.objects}, "
+            f"{spec.trials} trials, budget "
             f"{spec.attempts} attempts, seed {spec.seed}, a training table of "
             f"{spec.table_samples} grasps",
         )

@@ -26,6 +26,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     ),
     "figures": ("simplehands.cli.figures:figures", "Reproduce the paper's Figs. 4-9."),
     "demo": ("simplehands.cli.demo:demo", "Run the main job on the default configuration."),
+    "design": ("simplehands.cli.design:design", "Hand design study: search, report (issue 12)."),
 }
 
 

@@ -27,7 +27,21 @@ def _hand_options(f: Callable[..., Any]) -> Callable[..., Any]:
             default=None,
             help="theta_0 of the finger springs for three-spring, rad [default: pi/2].",
         ),
-        click.option("--friction", type=float, default=None, help="Hand friction [default: 0]."),
+        click.option(
+            "--hand",
+            "hand_name",
+            default=None,
+            help="Hand design: simple, bin, paper-bin or FILE.toml (its episode settings "
+            "too) [default: simple].",
+        ),
+        click.option(
+            "--hand-friction",
+            "--friction",
+            "friction",
+            type=float,
+            default=None,
+            help="Hand (palm and finger) friction [default: the design's].",
+        ),
         click.option(
             "--scene-friction",
             type=float,
@@ -89,12 +103,23 @@ def _media_options(f: Callable[..., Any]) -> Callable[..., Any]:
     )(f)
 
 
-def _hand(kw: dict[str, Any]) -> Any:
+def _design(kw: dict[str, Any]) -> Any:
+    """The resolved hand design of ``--hand`` (``simple`` by default), flags applied."""
+    from simplehands.hands.registry import resolve_hand
+
+    if kw.get("hand_name") is not None and kw["hand_file"] is not None:
+        raise SimpleHandsError("--hand and --hand-file: give one of them")
+    design = resolve_hand(kw.get("hand_name") or "simple")
+    return design.with_hand(**_hand(kw, design.hand).to_dict())
+
+
+def _hand(kw: dict[str, Any], default: Any = None) -> Any:
     from simplehands.hands import SimpleHandSpec
 
-    base = (
-        SimpleHandSpec() if kw["hand_file"] is None else SimpleHandSpec.from_toml(kw["hand_file"])
-    )
+    if kw["hand_file"] is not None:
+        base = SimpleHandSpec.from_toml(kw["hand_file"])
+    else:
+        base = default if default is not None else SimpleHandSpec()
     data = base.to_dict()
     # Flags given on the command line override the hand file; absent ones do not.
     for flag, field in (
@@ -144,9 +169,12 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     # Validate before any work: a folder given as the video file fails only at the end.
     if kw.get("video") is not None and Path(kw["video"]).is_dir():
         raise SimpleHandsError(f"--video {kw['video']} is a folder, expected a file name")
-    hand = _hand(kw)
+    design = _design(kw)
+    hand = design.hand
     scene = _scene(kw, kind)
-    episode = EpisodeSpec(shake=shake, sweep=sweep)
+    # The design's episode settings (reach depth, sweep offset): `sim bin --hand bin`
+    # runs the grasp a campaign runs.
+    episode = EpisodeSpec(shake=shake, sweep=sweep, **design.episode_overrides())
     recorder = None
     if kw.get("video") is not None or kw.get("frames_dir") is not None:
         from simplehands.sim.render import FrameRecorder
@@ -157,6 +185,7 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     )
     result: dict[str, Any] = outcome.to_dict()
     result["hand"] = hand.to_dict()
+    result["design"] = design.to_dict()
     result["scene"] = scene.to_dict()
     result["seed"] = kw["seed"]
     if recorder is not None:
@@ -242,7 +271,7 @@ def _scene_options(fn: Any) -> Any:
 
 
 def _export_scene(kw: dict[str, Any], kind: str) -> tuple[Any, Any]:
-    hand = _hand(kw)
+    hand = _design(kw).hand
     if kind == "bin":
         kw = {**kw, "objects": kw["objects"] or "cylinder:10"}
     return hand, _scene(kw, kind)

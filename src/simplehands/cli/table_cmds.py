@@ -33,7 +33,18 @@ from simplehands.cli.output import emit, json_option
 @click.option("--samples", type=int, default=None, help="Number of grasps.")
 @click.option("--seed", type=int, default=None, help="Root seed.")
 @click.option("--chunk-size", type=int, default=None, help="Samples per part/task.")
-@click.option("--friction", type=float, default=None, help="Friction coefficient.")
+@click.option(
+    "--scene-friction",
+    "--friction",
+    "friction",
+    type=float,
+    default=None,
+    help="Friction of the objects, table and bin.",
+)
+@click.option(
+    "--hand", "hand_name", default=None, help="Hand: simple, bin, paper-bin or FILE.toml."
+)
+@click.option("--hand-friction", type=float, default=None, help="Hand friction override.")
 @click.option("--radius", type=float, default=None, help="Object radius override, m.")
 @click.option("--design", default=None, help="Hand design: default (Sec. 2) or bin (clutter).")
 @click.option("--shake", is_flag=True, help="Shake the bin before each grasp (bin scene).")
@@ -56,6 +67,8 @@ def build(
     friction: float | None,
     radius: float | None,
     design: str | None,
+    hand_name: str | None,
+    hand_friction: float | None,
     shake: bool,
     sweep: bool,
     quiet: bool,
@@ -80,6 +93,24 @@ def build(
         episode = design_episode | episode
         if friction is None:
             friction = design_friction
+    if hand_name is not None:
+        from simplehands.hands.registry import resolve_hand
+
+        if design is not None:
+            raise ParameterError("--hand", hand_name, "either --hand or --design, not both")
+        chosen = resolve_hand(hand_name)
+        hand = chosen.hand.to_dict()
+        # The design's episode settings where they differ from EpisodeSpec's defaults.
+        episode = {
+            k: v
+            for k, v in chosen.episode_overrides().items()
+            if v != {"reach_depth": None, "sweep_grasp_offset": 0.0}[k]
+        } | episode
+    if hand_friction is not None:
+        from simplehands.hands import SimpleHandSpec
+
+        hand = SimpleHandSpec.from_dict({**SimpleHandSpec().to_dict(), **hand}).to_dict()
+        hand["friction"] = hand_friction
     if shake:
         episode["shake"] = True
     if sweep:

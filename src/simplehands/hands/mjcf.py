@@ -38,6 +38,21 @@ SHAFT_JOINT = "shaft"
 # contact angle within 1 mrad (tests/sim/test_agreement.py). (tuned)
 HAND_SOLREF = "0.004 1"
 HAND_SOLIMP = "0.99 0.999 0.001"
+#: The time constant of every contact in steps: 2, the stiffest MuJoCo accepts.
+SOLREF_STEPS = 2.0
+
+
+def contact_solref(timestep: float) -> str:
+    """Contact ``solref`` for a MuJoCo step: time constant ``SOLREF_STEPS`` steps,
+    critically damped (``HAND_SOLREF`` at the default 2 ms step).
+
+    A fixed 4 ms constant kept contacts as soft at a shorter step as at 2 ms; following
+    the step, a finer step is also a harder contact: at 0.5 ms the deepest hand-part
+    penetration in bin grasps fell from 7.7 mm to 0.12 mm (docs/derivations/contacts.md).
+    """
+    return f"{_f(SOLREF_STEPS * timestep)} 1"
+
+
 # Joint limits: the default solreflimit let a strong actuator overshoot by 0.06 rad;
 # 5 ms holds it within 0.01 rad (FACTS.md). (tuned)
 LIMIT_SOLREF = "0.005 1"
@@ -78,6 +93,7 @@ def hand_mjcf(
     *,
     mount: tuple[float, float, float] = (0.0, 0.0, 0.0),
     palm_quat: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0),
+    timestep: float = 0.002,
 ) -> HandMJCF:
     """Generate the hand's MJCF pieces.
 
@@ -89,12 +105,16 @@ def hand_mjcf(
     palm_quat : (4,) float, wxyz
         Orientation of the hand frame in the world: identity is palm-up,
         ``(0, 1, 0, 0)`` palm-down (reaching from above).
+    timestep : float, s
+        The scene's MuJoCo step: the contacts' time constant follows it
+        (:func:`contact_solref`).
 
     Returns
     -------
     HandMJCF
     """
     s = spec
+    solref = contact_solref(timestep)
     contact = (
         f'condim="1" friction="{_f(s.friction)} 0 0"'
         if s.friction == 0.0
@@ -110,11 +130,11 @@ def hand_mjcf(
            light fingers stable at the 2 ms step. (tuned) -->
       <default class="collision">
         <!-- priority 1: the hand's friction/condim decide every hand-object contact,
-             whatever the objects' own surfaces are. solref {HAND_SOLREF}: a 4 ms time
-             constant, twice the step, the stiffest MuJoCo recommends; solimp impedance
+             whatever the objects' own surfaces are. solref {solref}: a time
+             constant of twice the step, the stiffest MuJoCo recommends; solimp impedance
              0.99: together ~10 um penetrations, so the settled encoders match the
              analytic contact angle within 1 mrad. (tuned) -->
-        <geom group="3" priority="1" {contact} solref="{HAND_SOLREF}" solimp="{HAND_SOLIMP}"
+        <geom group="3" priority="1" {contact} solref="{solref}" solimp="{HAND_SOLIMP}"
               rgba="0.75 0.75 0.8 1"/>
       </default>
       <default class="visual">

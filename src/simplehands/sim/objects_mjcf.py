@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from simplehands.errors import ParameterError
-from simplehands.hands.mjcf import HAND_SOLIMP, HAND_SOLREF
+from simplehands.hands.mjcf import HAND_SOLIMP, contact_solref
 
 
 @dataclass(frozen=True, slots=True)
@@ -46,13 +46,13 @@ def quat_to_matrix(quat: Any) -> NDArray[np.float64]:
     )
 
 
-def _shape_geom(shape: Any, name: str, mesh_name: str | None, contact: str) -> str:
+def _shape_geom(shape: Any, name: str, mesh_name: str | None, contact: str, timestep: float) -> str:
     kind = shape.kind
     pos = _vec(shape.pos)
     quat = _vec(shape.quat)
     common = (
         f'name="{name}" pos="{pos}" quat="{quat}" {contact} group="1" rgba="0.85 0.45 0.2 1" '
-        f'solref="{HAND_SOLREF}" solimp="{HAND_SOLIMP}"'
+        f'solref="{contact_solref(timestep)}" solimp="{HAND_SOLIMP}"'
     )
     if kind == "mesh":
         return f'<geom type="mesh" mesh="{mesh_name}" {common} density="0"/>'
@@ -68,6 +68,7 @@ def object_mjcf(
     pos: Any = (0.0, 0.0, 0.0),
     quat: Any = (1.0, 0.0, 0.0, 0.0),
     friction: float = 0.0,
+    timestep: float = 0.002,
 ) -> ObjectMJCF:
     """MJCF of one object as a free body.
 
@@ -84,6 +85,9 @@ def object_mjcf(
     friction : float
         Coulomb friction of the object's surfaces against the environment and other
         objects; 0 is frictionless. (Hand contacts take the hand's friction.)
+    timestep : float, s
+        The scene's step: the contact time constant follows it
+        (``hands.mjcf.contact_solref``).
     """
     contact = (
         'condim="1" friction="0 0 0"'
@@ -98,7 +102,7 @@ def object_mjcf(
             mesh_name = f"{body_name}_mesh{k}"
             verts = np.asarray(shape.vertices, dtype=np.float64)
             assets.append(f'<mesh name="{mesh_name}" vertex="{_vec(verts)}"/>')
-        geoms.append(_shape_geom(shape, f"{body_name}_g{k}", mesh_name, contact))
+        geoms.append(_shape_geom(shape, f"{body_name}_g{k}", mesh_name, contact, timestep))
     inertia = np.asarray(obj.inertia, dtype=np.float64)
     full = (
         inertia[0, 0],

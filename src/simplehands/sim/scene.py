@@ -23,7 +23,7 @@ import numpy as np
 
 from simplehands.errors import ParameterError, check_nonnegative, check_positive
 from simplehands.geometry.rotations import quat_multiply
-from simplehands.hands.mjcf import HAND_SOLIMP, HAND_SOLREF, hand_mjcf
+from simplehands.hands.mjcf import HAND_SOLIMP, contact_solref, hand_mjcf
 from simplehands.hands.simple_hand import SimpleHandSpec
 from simplehands.sim.objects_mjcf import lowest_point, object_mjcf
 
@@ -257,10 +257,18 @@ def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
         )
         ground_z = -0.3
     for k, obj in enumerate(objs):
-        om = object_mjcf(obj, f"obj_{k}", pos=(3.0 + 0.3 * k, 0.0, 0.5), friction=scene.friction)
+        om = object_mjcf(
+            obj,
+            f"obj_{k}",
+            pos=(3.0 + 0.3 * k, 0.0, 0.5),
+            friction=scene.friction,
+            timestep=scene.timestep,
+        )
         bodies.append(om.body)
         assets.append(om.assets)
-    hm = hand_mjcf(hand, mount=mount, palm_quat=PALM_DOWN if palm_down else PALM_UP)
+    hm = hand_mjcf(
+        hand, mount=mount, palm_quat=PALM_DOWN if palm_down else PALM_UP, timestep=scene.timestep
+    )
     env_contact = (
         'condim="1" friction="0 0 0"'
         if scene.friction == 0.0
@@ -287,7 +295,7 @@ def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
     <default class="environment">
       <!-- as stiff as the hand's contacts (hands/mjcf.py): the default solref let a
            5 N press sink a light part 12 mm into the table. (tuned) -->
-      <geom {env_contact} solref="{HAND_SOLREF}" solimp="{HAND_SOLIMP}"/>
+      <geom {env_contact} solref="{contact_solref(scene.timestep)}" solimp="{HAND_SOLIMP}"/>
     </default>
   </default>
   <worldbody>

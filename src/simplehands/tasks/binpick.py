@@ -84,9 +84,15 @@ class CampaignSpec:
         the non-single grasps).
     friction : float, optional
         Sliding friction of the parts and the bin (``None``: ``sim.BIN_FRICTION``).
-    hand : dict
-        The hand spec as a dict (``SimpleHandSpec.to_dict()``); empty = the bin design
-        ``hands.bin_hand()``. Every attempt runs ``sim.bin_episode()``.
+    hand : str or dict
+        The hand: a registered design name (``"bin"``, ``"paper-bin"``, ``"simple"``)
+        or a hand TOML path (``hands.registry.resolve_hand``), or a hand spec as a
+        dict (``SimpleHandSpec.to_dict()``, run with the ``bin`` design's episode and
+        sensing); empty = ``"bin"``. After validation it is the resolved spec's dict.
+        Every attempt runs ``sim.bin_episode()`` with the design's episode settings.
+    design : dict
+        The resolved design (``HandDesign.to_dict()``: name, sensing, reach depth,
+        sweep offset, the hand): filled from ``hand``; given, it is read back.
     picks_per_bin : int, optional
         Trials a bin serves before a fresh one is dropped (a tote swapped for a full
         one). ``None``: half its parts, rounded up, so the bin never falls below half
@@ -96,8 +102,9 @@ class CampaignSpec:
         ``"mixed"``: one training table shared by every strategy, its grasps after the
         paper's four preparations drawn evenly (a ``--compare`` builds it once);
         ``"strategy"``: a table of the strategy's own attempts.
-    use_load : bool
-        Let the localizer read the wrist's vertical load too (a wrist force sensor:
+    use_load : bool, optional
+        ``None``: as the design's sensing says (``"load"`` or ``"encoders"``). Let
+        the localizer read the wrist's vertical load too (a wrist force sensor:
         the weight held), which tells a stacked pair from one part where the encoders
         cannot (``LocalizerSettings.use_load``); ``False``: encoders and actuator only.
     """
@@ -115,10 +122,11 @@ class CampaignSpec:
     min_class_size: int = 3
     n_neighbors: int = 5
     friction: float | None = None
-    hand: dict[str, Any] = field(default_factory=dict)
+    hand: str | dict[str, Any] = field(default_factory=dict)
     picks_per_bin: int | None = None
     table_kind: str = "mixed"
-    use_load: bool = True
+    use_load: bool | None = None
+    design: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         check_strategy(self.strategy)
@@ -148,7 +156,13 @@ class CampaignSpec:
                 raise ParameterError(
                     "--picks-per-bin", ppb, f"an integer from 0 (until empty) to {n_parts}"
                 )
-        object.__setattr__(self, "hand", dict(self.hand))
+        d = _resolve_design(self.hand, self.design)
+        object.__setattr__(self, "hand", d.hand.to_dict())
+        object.__setattr__(self, "design", d.to_dict())
+        if self.use_load is None:
+            object.__setattr__(self, "use_load", d.use_load)
+        elif not isinstance(self.use_load, bool):
+            raise ParameterError("use_load", self.use_load, "true, false or None (the design's)")
 
     @property
     def bin_trials(self) -> int:
@@ -160,6 +174,41 @@ class CampaignSpec:
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
+
+
+def _resolve_design(hand: Any, design: dict[str, Any]) -> Any:
+    """The :class:`~simplehands.hands.registry.HandDesign` of a campaign's fields."""
+    from simplehands.hands.registry import HandDesign, resolve_hand
+    from simplehands.hands.simple_hand import SimpleHandSpec
+
+    if isinstance(hand, str | Path | HandDesign):
+        return resolve_hand(hand)
+    if not isinstance(hand, dict):
+        raise ParameterError("hand", hand, "a design name, a .toml path or a hand dict")
+    if design:
+        d = HandDesign.from_dict(design)  # read back (e.g. dataclasses.replace)
+    else:
+        d = resolve_hand("bin")
+        if hand:
+            # A bare spec dict: the bin design's episode and sensing with this hand.
+            d = replace(d, name="custom", description="a hand spec dict", source="dict")
+    return replace(d, hand=SimpleHandSpec.from_dict(hand)) if hand else d
+
+
+def campaign_episode(spec: CampaignSpec) -> dict[str, Any]:
+    """The design's ``bin_episode`` overrides that differ from ``bin_episode()``'s
+    (so that the ``bin`` design's tables keep their digests)."""
+    from simplehands.sim.episode import bin_episode
+
+    base = bin_episode()
+    return {
+        k: v
+        for k, v in (
+            ("reach_depth", spec.design["reach_depth"]),
+            ("sweep_grasp_offset", spec.design["sweep_grasp_offset"]),
+        )
+        if getattr(base, k) != v
+    }
 
 
 def check_bin(objects: str, friction: float | None = None) -> Any:
@@ -278,7 +327,7 @@ def run_bin(
     spec = job.spec
     model = _model(job.table_path, spec)
     hand = campaign_hand(spec)
-    episode = bin_episode()
+    episode = bin_episode(**campaign_episode(spec))
     full = check_bin(spec.objects, spec.friction)
     drop_rng, act_rng = bin_rngs(spec.seed, job.index)
     session = BinSession(hand, full, episode=episode, recorder=recorder)
@@ -453,6 +502,7 @@ def prepare_table(
         seed=spec.table_seed,
         hand=_hand_dict(spec),
         friction=_friction(spec),
+        episode=campaign_episode(spec),
     )
     path, built = ensure_table(tspec, cache, workers=workers, progress=progress)
     model = _model(str(path), spec)
@@ -466,10 +516,11 @@ def prepare_table(
 
 
 def campaign_hand(spec: CampaignSpec) -> Any:
-    """The campaign's hand: ``spec.hand`` if given, else the bin design ``bin_hand()``."""
-    from simplehands.hands.simple_hand import SimpleHandSpec, bin_hand
+    """The campaign's hand spec (the resolved design's)."""
+    from simplehands.hands.simple_hand import SimpleHandSpec
 
-    return SimpleHandSpec.from_dict(spec.hand) if spec.hand else bin_hand()
+    assert isinstance(spec.hand, dict)  # resolved by CampaignSpec.__post_init__
+    return SimpleHandSpec.from_dict(spec.hand)
 
 
 def _hand_dict(spec: CampaignSpec) -> dict[str, Any]:

@@ -157,6 +157,18 @@ def write_report(
     for r in rows[1:]:
         table_html += "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>"
     table_html += "</table>"
+    if first is not None:
+        # The resolved hand, every field (issue 12): which design produced these numbers.
+        design = dict(first.spec.design)
+        fields = {k: v for k, v in design.items() if k != "hand"} | design.get("hand", {})
+        table_html += (
+            "<h2>Hand</h2><table>"
+            + "".join(
+                f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(str(v))}</td></tr>"
+                for k, v in fields.items()
+            )
+            + "</table>"
+        )
     body = [
         "<!doctype html><html><head><meta charset='utf-8'><title>simplehands bin picking</title>",
         "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}"

@@ -96,6 +96,7 @@ def table_spec(
     hand: dict[str, Any],
     friction: float,
     chunk_size: int = 20,
+    episode: dict[str, Any] | None = None,
 ) -> TableSpec:
     """The spec of ``strategy``'s bin table (``samples`` first attempts on fresh bins);
     ``strategy="mixed"``: the table shared by every strategy."""
@@ -110,6 +111,7 @@ def table_spec(
         chunk_size=chunk_size,
         hand=hand,
         friction=friction,
+        episode=episode or {},
     )
 
 
@@ -164,7 +166,8 @@ def _sample(
     row = base_row(spec, hand)
     scene = SceneSpec(kind="bin", objects=objects_of(spec), friction=spec.friction)
     bin_seed = int(rng.integers(0, 2**31 - 1))
-    session = BinSession(hand, scene, episode=bin_episode())
+    # The design's episode settings (``bin_episode`` overrides; empty for ``bin``).
+    session = BinSession(hand, scene, episode=bin_episode(**spec.episode))
     episode_rng = np.random.default_rng(bin_seed)
     ok = session.fill(rng=episode_rng)
     plan = table_plan(strategy, session.reach_limit, rng=rng, heap_x=session.heap_x)

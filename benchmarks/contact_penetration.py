@@ -1,0 +1,238 @@
+"""Penetration per geom pair and phase during bin grasps, and timestep convergence.
+
+A measurement script, not a test (docs/derivations/contacts.md)::
+
+    python benchmarks/contact_penetration.py depth --hand bin --seeds 20 --out d.json
+    python benchmarks/contact_penetration.py depth --hand three --seeds 20 \\
+        --solref "0.004 1" --solimp "0.99 0.999 0.001" --out d3.json
+    python benchmarks/contact_penetration.py converge --hand bin --seeds 120 --out c.json
+
+``depth`` runs shake+sweep grasps of ``cylinder:10`` (``bin_episode``) and records,
+after every control chunk, the deepest interpenetration of each pair class
+(hand-part: a finger or the palm against a part; part-part; part-bin: a part against
+the bin floor, a wall or the ground) in each phase of the episode (drop, shake, sweep,
+reach, close, lift). ``converge`` runs the same grasps at ``--timestep`` and at half
+of it and compares the fractions holding exactly one part (a Wilson 95 % interval on
+each and a Newcombe interval on the difference). ``--solref``/``--solimp`` replace the
+contact constants of hands/mjcf.py for every geom (hand, parts, bin) in this process
+only, to compare candidates in one run; without ``--solref`` the time constant is two
+steps (``hands.mjcf.contact_solref``), so halving the step also hardens the contacts. JSON out.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+import simplehands.hands.mjcf as hand_mjcf_mod
+import simplehands.sim.episode as episode_mod
+import simplehands.sim.objects_mjcf as objects_mod
+import simplehands.sim.scene as scene_mod
+from simplehands.geometry import parse_object_counts
+from simplehands.hands import bin_hand
+from simplehands.sim import BIN_FRICTION, SceneSpec, bin_episode, run_grasp
+from simplehands.sim.episode import clear_caches
+from simplehands.sim.physics import Physics
+
+PAIRS = ("hand-part", "part-part", "part-bin")
+PHASES = ("drop", "shake", "sweep", "reach", "close", "lift")
+
+#: The hands measured: today's bin design and its three-finger, low-friction variant
+#: (the paper's hand in the bin, issue 12).
+HANDS: dict[str, Callable[[], Any]] = {
+    "bin": lambda: bin_hand(),
+    "three": lambda: bin_hand(n_fingers=3, friction=0.2),
+}
+
+
+class DepthRecorder:
+    """Deepest penetration per (phase, pair class) over every chunk it sees."""
+
+    def __init__(self) -> None:
+        self.phase = "drop"
+        self.max = {(ph, p): 0.0 for ph in PHASES for p in PAIRS}
+        self.samples: dict[tuple[str, str], list[float]] = {k: [] for k in self.max}
+
+    def __call__(self, physics: Physics) -> None:
+        _m, d = physics._handles()
+        n = physics.n_objects
+        if d.ncon == 0:
+            return
+        geom = d.contact.geom[: d.ncon]
+        depth = -d.contact.dist[: d.ncon]
+        obj = physics._geom_obj[geom] < n
+        kind = physics._geom_kind[geom]
+        hand_part = (obj[:, 0] & (kind[:, 1] == 1)) | (obj[:, 1] & (kind[:, 0] == 1))
+        part_part = obj[:, 0] & obj[:, 1]
+        part_bin = (obj[:, 0] & (kind[:, 1] == 2)) | (obj[:, 1] & (kind[:, 0] == 2))
+        for name, mask in zip(PAIRS, (hand_part, part_part, part_bin), strict=True):
+            if mask.any():
+                worst = max(float(depth[mask].max()), 0.0)
+                key = (self.phase, name)
+                self.max[key] = max(self.max[key], worst)
+                self.samples[key].append(worst)
+
+
+def _phased(rec: DepthRecorder) -> None:
+    """Wrap the episode's phase functions so the recorder knows the phase."""
+
+    def wrap(name: str, phase: str) -> None:
+        fn = getattr(episode_mod, name)
+        if getattr(fn, "_phased", False):
+            return
+
+        def inner(*a: Any, **k: Any) -> Any:
+            rec.phase = phase
+            return fn(*a, **k)
+
+        inner._phased = True  # type: ignore[attr-defined]
+        inner._orig = fn  # type: ignore[attr-defined]
+        setattr(episode_mod, name, inner)
+
+    for name, phase in (
+        ("drop_objects", "drop"),
+        ("shake_bin", "shake"),
+        ("sweep_bin", "sweep"),
+        ("reach", "reach"),
+        ("close", "close"),
+        ("withdraw", "lift"),
+    ):
+        wrap(name, phase)
+
+
+def set_contacts(solref: str | None, solimp: str | None) -> None:
+    """Replace the contact constants in every module that writes them (this process):
+    a fixed ``solref`` instead of :func:`~simplehands.hands.mjcf.contact_solref`'s two
+    steps, and ``solimp``."""
+    for mod in (hand_mjcf_mod, objects_mod, scene_mod):
+        if solref is not None:
+            mod.contact_solref = lambda timestep: solref  # type: ignore[attr-defined]
+        if solimp is not None:
+            mod.HAND_SOLIMP = solimp  # type: ignore[attr-defined]
+    clear_caches()
+
+
+def grasps(
+    hand_name: str, seeds: range, timestep: float, rec: DepthRecorder | None
+) -> list[dict[str, Any]]:
+    """Shake+sweep grasps of ``cylinder:10``, one per seed: held count and status."""
+    hand = HANDS[hand_name]()
+    scene = SceneSpec(
+        kind="bin",
+        objects=parse_object_counts("cylinder:10"),
+        friction=BIN_FRICTION,
+        timestep=timestep,
+    )
+    # Keep the control period in seconds when the step changes.
+    chunk = max(1, round(20 * 0.002 / timestep))
+    ep = bin_episode(shake=True, sweep=True, chunk_steps=chunk)
+    rows = []
+    for s in seeds:
+        out = run_grasp(hand, scene, rng=np.random.default_rng([s, 12]), episode=ep, recorder=rec)
+        rows.append({"seed": s, "held": int(out.held.sum()), "status": out.status})
+    return rows
+
+
+def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """Wilson score interval of a binomial fraction k/n."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    den = 1 + z * z / n
+    mid = (p + z * z / (2 * n)) / den
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+    return (mid - half, mid + half)
+
+
+def newcombe(k1: int, n1: int, k2: int, n2: int) -> tuple[float, float]:
+    """Newcombe's hybrid score 95 % interval of p2 - p1 (independent samples)."""
+    p1, p2 = k1 / n1, k2 / n2
+    l1, u1 = wilson(k1, n1)
+    l2, u2 = wilson(k2, n2)
+    d = p2 - p1
+    lo = d - math.sqrt((p2 - l2) ** 2 + (u1 - p1) ** 2)
+    hi = d + math.sqrt((u2 - p2) ** 2 + (p1 - l1) ** 2)
+    return (lo, hi)
+
+
+def depth_report(rec: DepthRecorder) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for (phase, pair), worst in rec.max.items():
+        s = np.asarray(rec.samples[(phase, pair)])
+        out[f"{phase}/{pair}"] = {
+            "max_mm": round(1e3 * worst, 3),
+            "p99_mm": round(1e3 * float(np.quantile(s, 0.99)), 3) if len(s) else 0.0,
+            "chunks": len(s),
+        }
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="stage", required=True)
+    for name in ("depth", "converge"):
+        p = sub.add_parser(name)
+        p.add_argument("--hand", choices=sorted(HANDS), default="bin")
+        p.add_argument("--seeds", type=int, default=20)
+        p.add_argument("--first-seed", type=int, default=0)
+        p.add_argument("--timestep", type=float, default=0.002)
+        p.add_argument("--solref", default=None)
+        p.add_argument("--solimp", default=None)
+        p.add_argument("--out", required=True)
+    args = ap.parse_args(argv)
+    set_contacts(args.solref, args.solimp)
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    t0 = time.perf_counter()
+    result: dict[str, Any] = {
+        "stage": args.stage,
+        "hand": args.hand,
+        "seeds": [seeds.start, seeds.stop],
+        "solref": args.solref or "2 steps (contact_solref)",
+        "solimp": hand_mjcf_mod.HAND_SOLIMP,
+    }
+    if args.stage == "depth":
+        rec = DepthRecorder()
+        _phased(rec)
+        rows = grasps(args.hand, seeds, args.timestep, rec)
+        result |= {"timestep": args.timestep, "depth": depth_report(rec)}
+        result["p_one"] = sum(r["held"] == 1 for r in rows) / len(rows)
+        result["statuses"] = {s: sum(r["status"] == s for r in rows) for s in ("ok", "timeout")}
+    else:
+        runs = {}
+        for dt in (args.timestep, 0.5 * args.timestep):
+            rows = grasps(args.hand, seeds, dt, None)
+            k = sum(r["held"] == 1 for r in rows)
+            runs[repr(dt)] = {
+                "p_one": k / len(rows),
+                "k": k,
+                "n": len(rows),
+                "wilson95": wilson(k, len(rows)),
+                "timeouts": sum(r["status"] != "ok" for r in rows),
+                "diverged": sum(r["status"] == "diverged" for r in rows),
+            }
+        a, b = runs.values()
+        diff = newcombe(a["k"], a["n"], b["k"], b["n"])
+        half_width = 0.5 * (a["wilson95"][1] - a["wilson95"][0])
+        result |= {
+            "runs": runs,
+            "difference": b["p_one"] - a["p_one"],
+            "difference_newcombe95": diff,
+            "interval_half_width": half_width,
+            "converged": abs(b["p_one"] - a["p_one"]) < half_width,
+        }
+    result["wall_s"] = round(time.perf_counter() - t0, 1)
+    with open(args.out, "w") as f:
+        json.dump(result, f, indent=1)
+    print(json.dumps(result, indent=1))
+    print(f"{time.perf_counter() - t0:.0f} s", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,76 @@
+"""``simplehands design search|report``: the hand design study (issue 12)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+
+from simplehands.cli.output import emit, json_option
+
+
+@click.group()
+def design() -> None:
+    """Hand design study: multi-objective search over simple hands in the bin."""
+
+
+@design.command()
+@click.option(
+    "--out", required=True, type=click.Path(file_okay=False, path_type=Path), help="Study folder."
+)
+@click.option("--trials", type=int, default=300, show_default=True, help="Complete trials.")
+@click.option("--workers", type=int, default=1, show_default=True, help="Local processes.")
+@click.option("--scheduler", default=None, help="Address of a Dask scheduler (instead).")
+@click.option("--resume", is_flag=True, help="Continue the study in --out.")
+@click.option("--seeds", type=int, default=8, show_default=True, help="Bins per strategy.")
+@click.option("--objects", default="cylinder:10", show_default=True, help="Parts in the bin.")
+@click.option("--scene-friction", type=float, default=None, help="Parts and bin [default 0.1].")
+@click.option("--seed", type=int, default=0, show_default=True, help="Sampler seed.")
+@json_option
+def search(as_json: bool, **kw: Any) -> None:
+    """Run (or resume) the study in OUT until TRIALS trials are complete."""
+    from simplehands.errors import ParameterError
+    from simplehands.tasks.design.study import StudySpec, run_study
+
+    if kw["workers"] is not None and kw["workers"] < 0:
+        raise ParameterError("--workers", kw["workers"], "an integer >= 0")
+    spec = None
+    if not kw["resume"]:
+        spec = StudySpec(
+            seeds=kw["seeds"],
+            objects=kw["objects"],
+            scene_friction=kw["scene_friction"],
+            sampler_seed=kw["seed"],
+        )
+    res = run_study(
+        kw["out"],
+        trials=kw["trials"],
+        spec=spec,
+        workers=kw["workers"],
+        scheduler=kw["scheduler"],
+        resume=kw["resume"],
+    )
+    emit(res, as_json, summary=f"design study {res['out']}: {res['complete']} complete trials")
+
+
+@design.command()
+@click.argument("out", type=click.Path(file_okay=False, exists=True, path_type=Path))
+@json_option
+def report(out: Path, as_json: bool) -> None:
+    """Write the study's tables, Pareto front, plots and report.html into OUT."""
+    from simplehands.tasks.design.results import write_report
+
+    summary = write_report(out)
+    best = summary["best_paper_design"]
+    line = (
+        f"{summary['complete']} trials, {summary['pareto']} on the Pareto front; "
+        f"report: {out / 'report.html'}"
+    )
+    if best:
+        line += (
+            f"\nbest 3-finger friction<=0.3 design: trial {best['number']} (friction "
+            f"{best['friction']:.2f}, P(one) plain {best['p_one_plain']:.2f}, shake+sweep "
+            f"{best['p_one_shake_sweep']:.2f}, est. success {best['success_est']:.2f})"
+        )
+    emit(summary, as_json, summary=line)
