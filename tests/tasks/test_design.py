@@ -14,7 +14,7 @@ import pytest
 
 from simplehands.hands.registry import resolve_hand
 from simplehands.tasks.design.evaluate import K_NEIGHBOURS, loo_accepts, score
-from simplehands.tasks.design.results import pareto_mask, trials_table, write_report
+from simplehands.tasks.design.results import pareto_mask, refine, trials_table, write_report
 from simplehands.tasks.design.space import FLOATS, design_of
 from simplehands.tasks.design.study import OBJECTIVES, StudySpec, load_study, run_study
 
@@ -147,6 +147,11 @@ def test_study_resumes_after_a_kill(tmp_path: Path) -> None:
     )
     keep = pareto_mask(vals)
     assert keep.sum() == summary["pareto"]
+    # Refine re-measures a design on fresh bins, with that design's filter.
+    n = rows[0]["n_fingers"]
+    res = refine(out, top=1, seeds=1, fingers=n, max_friction=1.0)
+    assert len(res) == 1 and res[0]["params"]["n_fingers"] == n
+    assert res[0]["seeds"] == [1000, 1001] and (out / "refine.json").exists()
 
 
 def test_bad_study_input(tmp_path: Path) -> None:

@@ -74,3 +74,29 @@ def report(out: Path, as_json: bool) -> None:
             f"{best['p_one_shake_sweep']:.2f}, est. success {best['success_est']:.2f})"
         )
     emit(summary, as_json, summary=line)
+
+
+@design.command("refine")
+@click.argument("out", type=click.Path(file_okay=False, exists=True, path_type=Path))
+@click.option("--top", type=int, default=3, show_default=True, help="Designs to re-measure.")
+@click.option("--seeds", type=int, default=20, show_default=True, help="Fresh bins a strategy.")
+@click.option("--first-seed", type=int, default=1000, show_default=True, help="First fresh bin.")
+@click.option("--fingers", type=int, default=3, show_default=True, help="Finger count.")
+@click.option("--max-friction", type=float, default=0.3, show_default=True, help="Hand friction.")
+@json_option
+def refine_cmd(out: Path, as_json: bool, **kw: Any) -> None:
+    """Re-measure the study's best designs (FINGERS fingers, friction <= MAX) on fresh bins."""
+    from simplehands.errors import ParameterError
+    from simplehands.tasks.design.results import refine
+
+    for name in ("top", "seeds"):
+        if kw[name] < 1:
+            raise ParameterError(f"--{name}", kw[name], "an integer >= 1")
+    res = refine(out, **kw)
+    lines = [
+        f"trial {e['number']}: fresh P(one) plain {e['fresh']['p_one_plain']:.2f}, "
+        f"shake+sweep {e['fresh']['p_one_shake_sweep']:.2f}, est. success "
+        f"{e['fresh']['success_est']:.2f} (study: {e['study']['success_est']:.2f})"
+        for e in res
+    ]
+    emit({"refined": res}, as_json, summary="\n".join(lines) or "no design fits")

@@ -206,3 +206,62 @@ def _html(out: Path, summary: dict[str, Any], rows: list[dict[str, Any]]) -> Non
         "</body></html>",
     ]
     write_text_atomic(out / "report.html", "\n".join(body))
+
+
+def refine(
+    out: Path,
+    *,
+    top: int = 3,
+    seeds: int = 20,
+    first_seed: int = 1000,
+    fingers: int = 3,
+    max_friction: float = 0.3,
+) -> list[dict[str, Any]]:
+    """Measure the study's best ``fingers``-finger, friction <= ``max_friction``
+    designs again on fresh bins (``first_seed ..``, disjoint from the study's).
+
+    A study scores each design on a few bins, so its best are biased upward by that
+    noise (the winner's curse); the pick of ``paper-bin`` is made on these numbers.
+    Writes ``refine.json`` into ``out``.
+
+    Returns
+    -------
+    list of dict
+        Per design: ``number``, the study's scores (``study``), the fresh ones
+        (``fresh``) and ``seeds``; best fresh estimated success first.
+    """
+    from simplehands._atomic import write_text_atomic
+    from simplehands.tasks.design.evaluate import evaluate_design
+    from simplehands.tasks.design.space import design_of
+
+    spec = read_spec(out)
+    rows = [
+        r for r in trials_table(out) if r["n_fingers"] == fingers and r["friction"] <= max_friction
+    ]
+    rows.sort(key=lambda r: (-r["success_est"], -r["p_one_shake_sweep"]))
+    fresh = range(first_seed, first_seed + seeds)
+    res = []
+    for r in rows[:top]:
+        design = design_of(r, name=f"trial-{r['number']}")
+        again = evaluate_design(
+            design, fresh, objects=spec.objects, scene_friction=spec.scene_friction
+        )
+        res.append(
+            {
+                "number": r["number"],
+                "params": {k: r[k] for k in design_params(r)},
+                "study": {k: r[k] for k in ("p_one_plain", "p_one_shake_sweep", "success_est")},
+                "fresh": again,
+                "seeds": [fresh.start, fresh.stop],
+            }
+        )
+    res.sort(key=lambda e: -e["fresh"]["success_est"])
+    write_text_atomic(out / "refine.json", json.dumps(res, indent=1))
+    return res
+
+
+def design_params(row: dict[str, Any]) -> list[str]:
+    """The parameter keys of a trial row (those :func:`~.space.suggest` draws)."""
+    from simplehands.tasks.design.space import FLOATS
+
+    return ["n_fingers", "coupling", *(p.name for p in FLOATS if p.name in row)]
