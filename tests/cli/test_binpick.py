@@ -46,6 +46,22 @@ def test_json_has_the_results_of_one_strategy(cache: Path) -> None:
     assert set(doc) >= KEYS and doc["strategy"] == "plain"
     assert len(doc["ci95"]) == 2 and doc["ci95"][0] <= doc["ci95"][1]
     assert doc["attempts"] >= 3
+    # The resolved hand, every field: the default is the bin design with the wrist load.
+    design = doc["spec"]["design"]
+    assert design["name"] == "bin" and design["sensing"] == "load" and doc["spec"]["use_load"]
+    assert design["hand"]["n_fingers"] == 5 and design["reach_depth"] == 0.02
+
+
+def test_hand_option_resolves_the_design_and_its_sensing(cache: Path) -> None:
+    code, out = invoke(
+        "binpick", *TINY, "--strategy", "plain", "--hand", "paper-bin", "--hand-friction",
+        "0.25", "--scene-friction", "0.1", "--cache", str(cache), "--json",
+    )  # fmt: skip
+    assert code == 0, out
+    spec = json.loads(out)["spec"]
+    assert spec["design"]["name"] == "paper-bin" and spec["use_load"] is False
+    assert spec["hand"]["n_fingers"] == 3 and spec["hand"]["friction"] == 0.25
+    assert spec["design"]["hand"] == spec["hand"] and spec["friction"] == 0.1
 
 
 def test_compare_reports_every_strategy_and_writes_the_report(cache: Path, tmp_path: Path) -> None:
@@ -63,6 +79,7 @@ def test_compare_reports_every_strategy_and_writes_the_report(cache: Path, tmp_p
     page = (rep / "report.html").read_text()
     assert "<table>" in page and "data:image/png;base64," in page
     assert (rep / "trial.mp4").stat().st_size > 0 and 'src="trial.mp4"' in page
+    assert "<h2>Hand</h2>" in page and "n_fingers" in page
     results = json.loads((rep / "results.json").read_text())
     assert len(results["plain"]["records"]) == doc["strategies"]["plain"]["attempts"]
 
