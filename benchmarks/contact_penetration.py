@@ -186,6 +186,11 @@ def main(argv: list[str] | None = None) -> None:
         p.add_argument("--solref", default=None)
         p.add_argument("--solimp", default=None)
         p.add_argument("--out", required=True)
+    sub.choices["converge"].add_argument(
+        "--only-half",
+        action="store_true",
+        help="Run only the half step (its full-step twin is another run's, same seeds).",
+    )
     args = ap.parse_args(argv)
     set_contacts(args.solref, args.solimp)
     seeds = range(args.first_seed, args.first_seed + args.seeds)
@@ -206,7 +211,8 @@ def main(argv: list[str] | None = None) -> None:
         result["statuses"] = {s: sum(r["status"] == s for r in rows) for s in ("ok", "timeout")}
     else:
         runs = {}
-        for dt in (args.timestep, 0.5 * args.timestep):
+        steps = (0.5 * args.timestep,) if args.only_half else (args.timestep, 0.5 * args.timestep)
+        for dt in steps:
             rows = grasps(args.hand, seeds, dt, None)
             k = sum(r["held"] == 1 for r in rows)
             runs[repr(dt)] = {
@@ -217,16 +223,16 @@ def main(argv: list[str] | None = None) -> None:
                 "timeouts": sum(r["status"] != "ok" for r in rows),
                 "diverged": sum(r["status"] == "diverged" for r in rows),
             }
-        a, b = runs.values()
-        diff = newcombe(a["k"], a["n"], b["k"], b["n"])
-        half_width = 0.5 * (a["wilson95"][1] - a["wilson95"][0])
-        result |= {
-            "runs": runs,
-            "difference": b["p_one"] - a["p_one"],
-            "difference_newcombe95": diff,
-            "interval_half_width": half_width,
-            "converged": abs(b["p_one"] - a["p_one"]) < half_width,
-        }
+        result["runs"] = runs
+        if len(runs) == 2:
+            a, b = runs.values()
+            half_width = 0.5 * (a["wilson95"][1] - a["wilson95"][0])
+            result |= {
+                "difference": b["p_one"] - a["p_one"],
+                "difference_newcombe95": newcombe(a["k"], a["n"], b["k"], b["n"]),
+                "interval_half_width": half_width,
+                "converged": abs(b["p_one"] - a["p_one"]) < half_width,
+            }
     result["wall_s"] = round(time.perf_counter() - t0, 1)
     with open(args.out, "w") as f:
         json.dump(result, f, indent=1)
