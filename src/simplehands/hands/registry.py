@@ -164,14 +164,28 @@ def _bin() -> HandDesign:
 
 
 #: The paper's hand in the bin (issue 12): three fingers, hand friction <= 0.3, one
-#: actuator, encoders and actuator only. The fields are the design study's pick
-#: (docs/guide/design.md: the best three-finger, friction <= 0.3 design of the study
-#: in ``benchmarks/results/design_study``); fields not listed keep bin_hand()'s.
+#: actuator, encoders and actuator only. (study) Trial 34 of the design study
+#: (``simplehands design search``, docs/guide/design.md), the best three-finger,
+#: friction <= 0.3 design on fresh bins (``design refine``: 1 of 20 grasps held one
+#: part; the study's 6 bins said 2 of 12) when it was picked, at 57 complete trials.
+#: Fields not listed keep bin_hand()'s. It does not reach the issue's targets.
 PAPER_BIN: dict[str, Any] = {
     "n_fingers": 3,
-    "friction": 0.3,
+    "coupling": "stall",
+    "friction": 0.0792,
+    "palm_radius": 0.0795,
+    "finger_length": 0.0858,
+    "finger_radius": 0.0037,
+    "open_angle": 0.0111,
+    "close_time": 2.1136,
+    "finger_stiffness": 0.8064,
+    "motor_stiffness": 0.0335,
+    "wrist_force": 2.6206,
 }
-PAPER_BIN_EPISODE: dict[str, Any] = {"reach_depth": 0.02, "sweep_grasp_offset": 0.02}
+PAPER_BIN_EPISODE: dict[str, Any] = {
+    "reach_depth": 0.0047,
+    "sweep_grasp_offset": 0.0149,
+}
 
 
 def _paper_bin() -> HandDesign:
