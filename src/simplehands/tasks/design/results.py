@@ -67,7 +67,8 @@ def headline(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
     A band [f, f + 0.1) holds the trials with that hand friction; the value is the
     best ``success_est`` (encoders only) and ``success_est_load`` (with the wrist
-    load) of its trials with 3 fingers and with 5; None where a band has none.
+    load) of its trials with 3 fingers and with 5; None where a band has none. The
+    ``mean_*`` entries pool the band's trials (less biased by a few lucky bins).
     """
     out = []
     for lo in FRICTION_BANDS[:-1]:
@@ -78,6 +79,10 @@ def headline(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
             for key in ("success_est", "success_est_load", "p_one_shake_sweep"):
                 vals = [float(r[key]) for r in mine if r.get(key) is not None]
                 entry[f"{key}_{n}f"] = max(vals) if vals else None
+            # Pooled over the band's trials: all their grasps, not the luckiest trial.
+            for key in ("p_one_plain", "p_one_shake_sweep", "p_two_shake_sweep"):
+                vals = [float(r[key]) for r in mine if r.get(key) is not None]
+                entry[f"mean_{key}_{n}f"] = sum(vals) / len(vals) if vals else None
             entry[f"trials_{n}f"] = len(mine)
         out.append(entry)
     return out
