@@ -164,27 +164,27 @@ def _bin() -> HandDesign:
 
 
 #: The paper's hand in the bin (issue 12): three fingers, hand friction <= 0.3, one
-#: actuator, encoders and actuator only. (study) Trial 34 of the design study
-#: (``simplehands design search``, docs/guide/design.md), the best three-finger,
-#: friction <= 0.3 design on fresh bins (``design refine``: 1 of 20 grasps held one
-#: part; the study's 6 bins said 2 of 12) when it was picked, at 57 complete trials.
-#: Fields not listed keep bin_hand()'s. It does not reach the issue's targets.
+#: actuator, encoders and actuator only. (study) Trial 172 of the 301-trial design
+#: study (``simplehands design search``, docs/guide/design.md): of the study's five
+#: best three-finger, friction <= 0.3 designs, the one that held exactly one part most
+#: often on 30 fresh bins (``design refine``: 7 of 60 grasps). Values rounded to 1e-4;
+#: fields not listed keep bin_hand()'s. It does not reach the issue's targets.
 PAPER_BIN: dict[str, Any] = {
     "n_fingers": 3,
-    "coupling": "stall",
-    "friction": 0.0792,
-    "palm_radius": 0.0795,
-    "finger_length": 0.0858,
-    "finger_radius": 0.0037,
-    "open_angle": 0.0111,
-    "close_time": 2.1136,
-    "finger_stiffness": 0.8064,
-    "motor_stiffness": 0.0335,
-    "wrist_force": 2.6206,
+    "coupling": "four-spring",
+    "friction": 0.2514,
+    "palm_radius": 0.056,
+    "finger_length": 0.0584,
+    "finger_radius": 0.0072,
+    "open_angle": -0.1886,
+    "close_time": 1.5257,
+    "finger_stiffness": 0.8995,
+    "motor_stiffness": 0.0238,
+    "wrist_force": 4.9954,
 }
 PAPER_BIN_EPISODE: dict[str, Any] = {
-    "reach_depth": 0.0047,
-    "sweep_grasp_offset": 0.0149,
+    "reach_depth": 0.0201,
+    "sweep_grasp_offset": 0.0039,
 }
 
 
