@@ -26,13 +26,15 @@ def _one_held(design_name: str, **hand: float | int) -> int:
 
 
 def test_a_frictionless_three_finger_hand_rarely_holds_one_part() -> None:
-    # Measured: 0 in the 64-design search at friction 0, and in the study's
-    # three-finger designs below friction 0.1 (docs/guide/design.md). At a true rate of
-    # 5 % the chance of more than 2 of 12 is 2 %.
+    # Measured: none in the search at friction 0; 1-2 % of grasps pooled over
+    # the study's 16 three-finger trials below friction 0.1 (docs/guide/design.md). At
+    # a true rate of 5 % the chance of more than 2 of 12 is 2 %.
     assert _one_held("bin", n_fingers=3, friction=0.0) <= 2
 
 
 def test_the_bin_hand_holds_one_part_in_a_fair_share_of_grasps() -> None:
-    # Measured: 65 % of 20 shake+sweep grasps (docs/derivations/contacts.md); at a true
-    # rate of 50 % the chance of fewer than 3 of 12 is 2 %.
+    # Measured: 65 % of 20 shake+sweep grasps (benchmarks/results/contacts/
+    # depth_bin_dt2ms.json), 13 of 20 on fresh bins (benchmarks/results/
+    # design_reference.json); at a true rate of 50 % the chance of fewer than 3 of 12
+    # is 2 %.
     assert _one_held("bin") >= 3
