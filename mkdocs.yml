@@ -47,6 +47,7 @@ nav:
       - Localization (Sec. 3.3): guide/localization.md
       - Bin picking (Sec. 1.1): guide/binpick.md
       - Section 3 (Barrett hand, mug): guide/section3.md
+      - Hand design study: guide/design.md
       - Performance: guide/performance.md
       - Reliability: guide/reliability.md
       - Reproducing the paper: guide/reproduce.md
@@ -65,6 +66,7 @@ nav:
       - Localizer speed: derivations/localize-perf.md
       - Bin picking: derivations/binpick.md
       - Barrett refinement: derivations/barrett-refine.md
+      - Contacts: derivations/contacts.md
   - Reference:
       - reference/index.md
       - geometry: reference/geometry.md
@@ -84,4 +86,5 @@ nav:
       - bench_phases: results/bench_phases.md
       - bench_scaling: results/bench_scaling.md
       - bench_mesh: results/bench_mesh.md
+      - bench_settle_timeouts: results/bench_settle_timeouts.md
       - Benchmarks (pasted): results/benchmarks.md

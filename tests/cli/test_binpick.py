@@ -46,6 +46,22 @@ def test_json_has_the_results_of_one_strategy(cache: Path) -> None:
     assert set(doc) >= KEYS and doc["strategy"] == "plain"
     assert len(doc["ci95"]) == 2 and doc["ci95"][0] <= doc["ci95"][1]
     assert doc["attempts"] >= 3
+    # The resolved hand, every field: the default is the bin design with the wrist load.
+    design = doc["spec"]["design"]
+    assert design["name"] == "bin" and design["sensing"] == "load" and doc["spec"]["use_load"]
+    assert design["hand"]["n_fingers"] == 5 and design["reach_depth"] == 0.02
+
+
+def test_hand_option_resolves_the_design_and_its_sensing(cache: Path) -> None:
+    code, out = invoke(
+        "binpick", *TINY, "--strategy", "plain", "--hand", "paper-bin", "--hand-friction",
+        "0.25", "--scene-friction", "0.1", "--cache", str(cache), "--json",
+    )  # fmt: skip
+    assert code == 0, out
+    spec = json.loads(out)["spec"]
+    assert spec["design"]["name"] == "paper-bin" and spec["use_load"] is False
+    assert spec["hand"]["n_fingers"] == 3 and spec["hand"]["friction"] == 0.25
+    assert spec["design"]["hand"] == spec["hand"] and spec["friction"] == 0.1
 
 
 def test_compare_reports_every_strategy_and_writes_the_report(cache: Path, tmp_path: Path) -> None:
@@ -63,6 +79,7 @@ def test_compare_reports_every_strategy_and_writes_the_report(cache: Path, tmp_p
     page = (rep / "report.html").read_text()
     assert "<table>" in page and "data:image/png;base64," in page
     assert (rep / "trial.mp4").stat().st_size > 0 and 'src="trial.mp4"' in page
+    assert "<h2>Hand</h2>" in page and "n_fingers" in page
     results = json.loads((rep / "results.json").read_text())
     assert len(results["plain"]["records"]) == doc["strategies"]["plain"]["attempts"]
 
@@ -128,3 +145,46 @@ def test_ctrl_c_prints_and_saves_the_results_so_far(
     assert "interrupted: the results so far" in result.output
     saved = json.loads((tmp_path / "binpick-partial" / "results.json").read_text())
     assert len(saved["plain"]["records"]) == 2 and saved["plain"]["interrupted"]
+
+
+@pytest.mark.parametrize("cmd", [("binpick",), ("sim", "bin"), ("sim", "export", "--out", "x.xml")])
+def test_unknown_hand_is_one_line_exit_2(
+    cmd: tuple[str, ...], capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main([*cmd, "--hand", "nope"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--hand" in err and "paper-bin" in err
+
+
+def test_sim_bin_json_shows_the_resolved_design() -> None:
+    code, out = invoke(
+        "sim",
+        "bin",
+        "--objects",
+        "cylinder:2",
+        "--hand",
+        "bin",
+        "--hand-friction",
+        "0.5",
+        "--scene-friction",
+        "0.1",
+        "--json",
+    )
+    assert code == 0, out
+    r = json.loads(out)
+    assert r["design"]["name"] == "bin" and r["design"]["reach_depth"] == 0.02
+    assert r["design"]["hand"]["friction"] == 0.5 and r["hand"]["n_fingers"] == 5
+    assert r["scene"]["friction"] == 0.1
+
+
+@pytest.mark.parametrize("cmd", [("demo", "--no-binpick"), ("table", "build", "--out", "t")])
+def test_unknown_hand_elsewhere_is_one_line_exit_2(
+    cmd: tuple[str, ...], capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main([*cmd, "--hand", "nope"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--hand" in err

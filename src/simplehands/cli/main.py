@@ -40,6 +40,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "Every figure and number of the paper on one page (--quick: minutes).",
     ),
     "demo": ("simplehands.cli.demo:demo", "Run the main job on the default configuration."),
+    "design": ("simplehands.cli.design:design", "Hand design study: search, report (issue 12)."),
 }
 
 

@@ -22,14 +22,6 @@ LENGTH = FiniteFloat(0.0, 0.5, low_open=True, unit="m")
 def _hand_options(f: Callable[..., Any]) -> Callable[..., Any]:
     options = [
         click.option(
-            "--hand",
-            "hand_model",
-            type=click.Choice(["simple", "barrett"]),
-            default="simple",
-            show_default=True,
-            help="simple: the paper's simple hand; barrett: the BH8-280 of Sec. 3 (table scene).",
-        ),
-        click.option(
             "--coupling",
             type=click.Choice(["four-spring", "stall", "three-spring"]),
             default=None,
@@ -41,7 +33,22 @@ def _hand_options(f: Callable[..., Any]) -> Callable[..., Any]:
             default=None,
             help="theta_0 of the finger springs for three-spring, rad [default: pi/2].",
         ),
-        click.option("--friction", type=FRICTION, default=None, help="Hand friction [default: 0]."),
+        click.option(
+            "--hand",
+            "hand_name",
+            default=None,
+            help="Hand design: simple, bin, paper-bin, FILE.toml (its episode settings too), "
+            "or barrett (the BH8-280 of Sec. 3, table scene; grasp and export) "
+            "[default: simple].",
+        ),
+        click.option(
+            "--hand-friction",
+            "--friction",
+            "friction",
+            type=FRICTION,
+            default=None,
+            help="Hand (palm and finger) friction [default: the design's].",
+        ),
         click.option(
             "--scene-friction",
             type=FRICTION,
@@ -114,13 +121,25 @@ def _media_options(f: Callable[..., Any]) -> Callable[..., Any]:
     )(f)
 
 
-def _hand(kw: dict[str, Any]) -> Any:
+def _design(kw: dict[str, Any]) -> Any:
+    """The resolved hand design of ``--hand`` (``simple`` by default), flags applied."""
+    from simplehands.hands.registry import resolve_hand
+
+    if kw.get("hand_name") is not None and kw["hand_file"] is not None:
+        raise SimpleHandsError("--hand and --hand-file: give one of them")
+    design = resolve_hand(kw.get("hand_name") or "simple")
+    return design.with_hand(**_hand(kw, design.hand).to_dict())
+
+
+def _hand(kw: dict[str, Any], default: Any = None) -> Any:
     from simplehands.hands import SimpleHandSpec
 
-    if kw.get("hand_model") == "barrett":
+    if kw.get("hand_name") == "barrett":
         raise SimpleHandsError("--hand barrett runs only 'sim grasp' and 'sim export'")
-
-    base = SimpleHandSpec() if kw["hand_file"] is None else _hand_file(kw["hand_file"])
+    if kw["hand_file"] is not None:
+        base = _hand_file(kw["hand_file"])
+    else:
+        base = default if default is not None else SimpleHandSpec()
     data = base.to_dict()
     # Flags given on the command line override the hand file; absent ones do not.
     for flag, field in (
@@ -175,13 +194,16 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
         writable_file("--video", Path(kw["video"]))
     if kw.get("frames_dir") is not None:
         writable_dir("--frames", Path(kw["frames_dir"]))
-    if kw.get("hand_model") == "barrett":
+    if kw.get("hand_name") == "barrett":
         from simplehands.cli.sim_barrett import grasp_barrett
 
         return grasp_barrett(kw, kind, as_json)
-    hand = _hand(kw)
+    design = _design(kw)
+    hand = design.hand
     scene = _scene(kw, kind)
-    episode = EpisodeSpec(shake=shake, sweep=sweep)
+    # The design's episode settings (reach depth, sweep offset): `sim bin --hand bin`
+    # runs the grasp a campaign runs.
+    episode = EpisodeSpec(shake=shake, sweep=sweep, **design.episode_overrides())
     recorder = None
     if kw.get("video") is not None or kw.get("frames_dir") is not None:
         from simplehands.sim.render import FrameRecorder
@@ -192,6 +214,7 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     )
     result: dict[str, Any] = outcome.to_dict()
     result["hand"] = hand.to_dict()
+    result["design"] = design.to_dict()
     result["scene"] = scene.to_dict()
     result["seed"] = kw["seed"]
     if recorder is not None:
@@ -277,7 +300,7 @@ def _scene_options(fn: Any) -> Any:
 
 
 def _export_scene(kw: dict[str, Any], kind: str) -> tuple[Any, Any]:
-    hand = _hand(kw)
+    hand = _design(kw).hand
     if kind == "bin":
         kw = {**kw, "objects": kw["objects"] or "cylinder:10"}
     return hand, _scene(kw, kind)
@@ -302,7 +325,7 @@ def export(scene_kind: str, out: Path, as_json: bool, **kw: Any) -> None:
     from simplehands.sim.scene import scene_mjcf
 
     writable_file("--out", out)
-    if kw.get("hand_model") == "barrett":
+    if kw.get("hand_name") == "barrett":
         from simplehands.cli.sim_barrett import export_barrett
 
         return export_barrett(kw, scene_kind, out, as_json)

@@ -40,7 +40,22 @@ from simplehands.cli.output import emit, json_option
 @click.option(
     "--chunk-size", type=BoundedInt(1, 10**6), default=None, help="Samples per part/task."
 )
-@click.option("--friction", type=FRICTION, default=None, help="Friction coefficient.")
+@click.option(
+    "--scene-friction",
+    "--friction",
+    "friction",
+    type=FRICTION,
+    default=None,
+    help="Friction of the objects, table and bin.",
+)
+@click.option(
+    "--hand",
+    "hand_name",
+    default=None,
+    help="Hand: simple, bin, paper-bin, FILE.toml, or barrett (the BH8-280 of Sec. 3 on "
+    "the table scene; generator barrett-GENERATOR).",
+)
+@click.option("--hand-friction", type=FRICTION, default=None, help="Hand friction override.")
 @click.option(
     "--radius",
     type=FiniteFloat(0.0, 0.5, low_open=True, unit="m"),
@@ -48,13 +63,6 @@ from simplehands.cli.output import emit, json_option
     help="Object radius override, m.",
 )
 @click.option("--design", default=None, help="Hand design: default (Sec. 2) or bin (clutter).")
-@click.option(
-    "--hand",
-    "hand_model",
-    type=click.Choice(["simple", "barrett"]),
-    default=None,
-    help="barrett: the BH8-280 of Sec. 3 on the table scene (generator barrett-GENERATOR).",
-)
 @click.option("--shake", is_flag=True, help="Shake the bin before each grasp (bin scene).")
 @click.option("--sweep", is_flag=True, help="Sweep the bin before each grasp (bin scene).")
 @click.option("--quiet", is_flag=True, help="No progress output.")
@@ -75,7 +83,8 @@ def build(
     friction: float | None,
     radius: float | None,
     design: str | None,
-    hand_model: str | None,
+    hand_name: str | None,
+    hand_friction: float | None,
     shake: bool,
     sweep: bool,
     quiet: bool,
@@ -104,16 +113,39 @@ def build(
         episode = design_episode | episode
         if friction is None:
             friction = design_friction
-    if hand_model == "barrett":
+    if hand_name == "barrett":
         from simplehands.hands.barrett import BarrettHandSpec
 
         if design is not None:
             raise ParameterError("--design", design, "unset with --hand barrett")
-        hand = BarrettHandSpec().to_dict()
+        barrett = BarrettHandSpec()
+        if hand_friction is not None:
+            from dataclasses import replace as _replace
+
+            barrett = _replace(barrett, friction=hand_friction)
+        hand = barrett.to_dict()
         generator = "barrett-" + (generator or "dynamic")
         scene = scene or "table"
         if friction is None:
             friction = BarrettHandSpec().friction
+    elif hand_name is not None:
+        from simplehands.hands.registry import resolve_hand
+
+        if design is not None:
+            raise ParameterError("--hand", hand_name, "either --hand or --design, not both")
+        chosen = resolve_hand(hand_name)
+        hand = chosen.hand.to_dict()
+        # The design's episode settings where they differ from EpisodeSpec's defaults.
+        episode = {
+            k: v
+            for k, v in chosen.episode_overrides().items()
+            if v != {"reach_depth": None, "sweep_grasp_offset": 0.0}[k]
+        } | episode
+    if hand_friction is not None and hand_name != "barrett":
+        from simplehands.hands import SimpleHandSpec
+
+        hand = SimpleHandSpec.from_dict({**SimpleHandSpec().to_dict(), **hand}).to_dict()
+        hand["friction"] = hand_friction
     if shake:
         episode["shake"] = True
     if sweep:

@@ -113,6 +113,7 @@ def table_spec(
     friction: float,
     chunk_size: int = 20,
     grasps_per_bin: int | None = None,
+    episode: dict[str, Any] | None = None,
 ) -> TableSpec:
     """The spec of ``strategy``'s bin table (``samples`` first attempts, each bin
     grasped by ``grasps_per_bin`` of them, default :data:`GRASPS_PER_BIN`);
@@ -130,6 +131,7 @@ def table_spec(
         hand=hand,
         friction=friction,
         grasps_per_bin=GRASPS_PER_BIN if grasps_per_bin is None else grasps_per_bin,
+        episode=episode or {},
     )
 
 
