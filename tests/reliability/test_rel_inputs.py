@@ -90,7 +90,9 @@ BINPICK_NUMBERS = {
     "--seed": (0, 2**63 - 1),
     "--table-samples": (10, 10**7),
     "--threshold": (0.0, 1.0),
-    "--friction": (0.0, 10.0),
+    # The parts' and bin's friction (``--friction`` is its old name).
+    "--scene-friction": (0.0, 10.0),
+    "--hand-friction": (0.0, 10.0),
     "--workers": (0, 512),
 }
 
@@ -122,7 +124,13 @@ def test_binpick_numbers_are_bounded_before_any_work(
         return
     low, high = BINPICK_NUMBERS[option]
     field = option.lstrip("-").replace("-", "_")
-    v = got["workers"] if field == "workers" else getattr(got["spec"], field)
+    spec = got["spec"]
+    read = {
+        "workers": lambda: got["workers"],
+        "scene_friction": lambda: spec.friction,
+        "hand_friction": lambda: spec.design["hand"]["friction"],
+    }
+    v = read[field]() if field in read else getattr(spec, field)
     assert v is not None and low <= v <= high
     if isinstance(v, float):
         assert math.isfinite(v)
