@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from simplehands.cli.output import emit
-from simplehands.cli.sim_objects import single_object
+from simplehands.cli.sim_objects import save_recording, single_object
 from simplehands.errors import ParameterError, SimpleHandsError
 
 
@@ -81,14 +81,7 @@ def grasp_barrett(kw: dict[str, Any], scene_kind: str, as_json: bool) -> None:
         "sim_time": out.sim_time,
         "seed": kw["seed"],
     }
-    if recorder is not None:
-        try:
-            if kw.get("frames_dir") is not None:
-                result["frames"] = len(recorder.write_frames(kw["frames_dir"]))
-            if kw.get("video") is not None:
-                result["video"] = str(recorder.write_video(kw["video"]))
-        finally:
-            recorder.close()
+    save_recording(recorder, kw, result)
     enc = ", ".join(f"{math.degrees(v):.1f}" for v in result["encoders"])
     lines = [
         f"barrett grasp of {scene.obj.name} ({result['resting_pose']}): status {out.status}",

@@ -12,7 +12,7 @@ import click
 
 from simplehands.cli.guard import FRICTION, SEED, FiniteFloat
 from simplehands.cli.output import emit, json_option
-from simplehands.cli.sim_objects import single_object
+from simplehands.cli.sim_objects import save_recording, single_object
 from simplehands.errors import SimpleHandsError
 
 #: Object sizes: the hand spans about 10 cm; half a metre is far beyond any grasp.
@@ -217,14 +217,7 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     result["design"] = design.to_dict()
     result["scene"] = scene.to_dict()
     result["seed"] = kw["seed"]
-    if recorder is not None:
-        try:
-            if kw.get("frames_dir") is not None:
-                result["frames"] = len(recorder.write_frames(kw["frames_dir"]))
-            if kw.get("video") is not None:
-                result["video"] = str(recorder.write_video(kw["video"]))
-        finally:
-            recorder.close()
+    save_recording(recorder, kw, result)
     emit(result, as_json, summary=_summary(result))
 
 

@@ -1,4 +1,4 @@
-"""The one object of a single-object ``sim`` command, from its options.
+"""What the ``sim`` commands of both hands share: the one object, the recording.
 
 Shared by ``sim grasp|export`` for the simple hand and for the Barrett hand
 (:mod:`simplehands.cli.sim_barrett`), so neither command module imports the other.
@@ -16,3 +16,17 @@ def single_object(kw: dict[str, Any]) -> Any:
     names = ("radius", "length", "density", "scale")
     overrides = {k: kw[k] for k in names if kw.get(k) is not None}
     return make_object(kw["object_name"], **overrides)
+
+
+def save_recording(recorder: Any, kw: dict[str, Any], result: dict[str, Any]) -> None:
+    """Write the frames (``--frames``) and video (``--video``) a grasp recorded into
+    their destinations, add their names to ``result``, and close the recorder."""
+    if recorder is None:
+        return
+    try:
+        if kw.get("frames_dir") is not None:
+            result["frames"] = len(recorder.write_frames(kw["frames_dir"]))
+        if kw.get("video") is not None:
+            result["video"] = str(recorder.write_video(kw["video"]))
+    finally:
+        recorder.close()
