@@ -43,11 +43,13 @@ TABLE_PREPARATIONS: dict[str, tuple[str, ...]] = {
     "mixed": PREPARATIONS,
 }
 
-#: Samples of a bin table that grasp one dropped and prepared bin (each at its own
-#: spot): the drop and the preparation are half of a grasp's steps, paid once per bin
-#: (docs/guide/performance.md: outcome statistics unchanged, measured). A divisor of
-#: the chunk size, so that no bin is settled by two workers.
-GRASPS_PER_BIN = 10
+#: Samples of a campaign's training table that grasp one dropped and prepared bin
+#: (settled-bin snapshots, ``TableSpec.grasps_per_bin``). 1, a fresh bin a grasp: with
+#: 10 (1.6x more shake+sweep grasps per CPU-second, outcome statistics unchanged) the
+#: default 300-grasp table holds only 30 bins, and `make demo`'s shake+sweep success
+#: fell from 48.6 % to 8.8 % per attempt (seed 1, 20 trials; docs/guide/performance.md):
+#: a localizer learns from distinct bins, not from grasps of the same few.
+GRASPS_PER_BIN = 1
 
 
 def default_cache() -> Path:
