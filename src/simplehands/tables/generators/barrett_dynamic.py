@@ -138,6 +138,37 @@ def outcome_row(
         "parts_touched": [part_kind(obj, i) for i in out.touched_parts],
         "broke_away": [bool(b) for b in out.broke_away],
     }
+    return barrett_row(
+        spec,
+        hand,
+        pose,
+        out.encoders,
+        [float(v) for v in out.final_pose],
+        bool(out.captured),
+        record,
+        energy=None,
+        status=out.status,
+        steps=int(out.steps),
+        sim_time=float(out.sim_time),
+    )
+
+
+def barrett_row(
+    spec: TableSpec,
+    hand: BarrettHandSpec,
+    pose: Any,
+    encoders: Any,
+    final: list[float],
+    held: bool,
+    record: dict[str, Any],
+    *,
+    energy: float | None,
+    status: str,
+    steps: int,
+    sim_time: float,
+) -> dict[str, Any]:
+    """The grasp-table row of one Barrett grasp of the mug at world pose ``pose``
+    (dynamic, kinematic and refined tables alike); ``record`` is what the simulator saw."""
     return {
         "hand_digest": barrett_digest(hand),
         "object": spec.objects,
@@ -146,19 +177,19 @@ def outcome_row(
         "bin_seed": None,
         "init_pose": [float(v) for v in pose],
         "grasp_xy_yaw": [0.0, 0.0, 0.0],
-        "encoders": [float(v) for v in out.encoders],
+        "encoders": [float(v) for v in encoders],
         "actuator": None,
         "wrist_load": None,
-        "final_poses": [[float(v) for v in out.final_pose]],
-        "held": [bool(out.captured)],
-        "n_held": int(out.captured),
-        "final_pose": [float(v) for v in out.final_pose] if out.captured else None,
+        "final_poses": [final],
+        "held": [held],
+        "n_held": int(held),
+        "final_pose": final if held else None,
         "contacts": [],
-        "success": bool(out.captured),
-        "energy": None,
-        "status": out.status,
-        "steps": int(out.steps),
-        "sim_time": float(out.sim_time),
+        "success": held,
+        "energy": energy,
+        "status": status,
+        "steps": steps,
+        "sim_time": sim_time,
         "record": json.dumps(record, sort_keys=True),
     }
 

@@ -21,8 +21,8 @@ import numpy as np
 from simplehands.sim.barrett_kinematic import KinematicCloser, KinematicGrasp
 from simplehands.tables.generators.barrett_dynamic import (
     _closer,
-    barrett_digest,
     barrett_of,
+    barrett_row,
     draw_start,
     object_of,
 )
@@ -76,29 +76,19 @@ def kinematic_row(
     }
     res = hand.encoder_resolution
     enc = np.round(grasp.encoders / res) * res if res > 0 else grasp.encoders
-    return {
-        "hand_digest": barrett_digest(hand),
-        "object": spec.objects,
-        "friction": float(spec.friction),
-        "object_count": 1,
-        "bin_seed": None,
-        "init_pose": [float(v) for v in pose],
-        "grasp_xy_yaw": [0.0, 0.0, 0.0],
-        "encoders": [float(v) for v in enc],
-        "actuator": None,
-        "wrist_load": None,
-        "final_poses": [final],
-        "held": [bool(held)],
-        "n_held": int(held),
-        "final_pose": final if held else None,
-        "contacts": [],
-        "success": bool(held),
-        "energy": float(grasp.energy),
-        "status": "ok",
-        "steps": 0,
-        "sim_time": 0.0,
-        "record": json.dumps(record, sort_keys=True),
-    }
+    return barrett_row(
+        spec,
+        hand,
+        pose,
+        enc,
+        final,
+        bool(held),
+        record,
+        energy=float(grasp.energy),
+        status="ok",
+        steps=0,
+        sim_time=0.0,
+    )
 
 
 def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
