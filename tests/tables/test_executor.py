@@ -2,10 +2,18 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import pytest
+from event_jobs import EVENTS_PER_JOB
 
 from simplehands.errors import ParameterError
 from simplehands.tables.executor import choose_executor, map_jobs
+
+HERE = Path(__file__).parent
 
 
 def test_the_choice_follows_jobs_workers_and_scheduler() -> None:
@@ -31,3 +39,30 @@ def test_inline_and_a_process_pool_give_the_same_results() -> None:
     assert inline == [1, 2, 4, 8, 16, 32]
     assert sorted(pooled) == inline  # completion order may differ
     assert map_jobs(pow, [], inline.append, workers=2) == "inline"  # nothing to start
+
+
+def test_a_worker_killed_while_it_posts_events_does_not_hang_the_pool(tmp_path: Path) -> None:
+    # A worker that dies while it writes an event must cost only its job: every job
+    # comes back (the dead one rerun) and the pool exits. Through one shared
+    # multiprocessing.Queue this hung for ever: the dead worker kept the queue's write
+    # lock and the other workers waited on it at exit. Run in a subprocess so that a
+    # hang fails this test instead of the whole suite.
+    marker = tmp_path / "died-once"
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(HERE), env.get("PYTHONPATH", "")])
+    for _ in range(3):  # the lock is held only while a write is in flight: try thrice
+        marker.unlink(missing_ok=True)
+        done = subprocess.run(
+            [sys.executable, str(HERE / "event_jobs.py"), str(marker)],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
+        assert done.returncode == 0, done.stderr
+        assert marker.exists(), "no worker died: the test tested nothing"
+        kind, rest = done.stdout.split(" ", 1)
+        assert kind == "processes"
+        assert rest.strip().startswith(str(list(range(8))))
+        # Events of the finished jobs arrive; the dead job's may be partly lost.
+        assert int(rest.split()[-1]) >= 7 * EVENTS_PER_JOB

@@ -21,8 +21,12 @@ results come back as small summaries. Three executors run them:
     never picks it; it pays where the work spreads over machines.
 
 A job may report progress from inside with :func:`post_event`: on a pool the event
-travels back through a queue, on Dask through the worker's event log; either way the
-``events`` handler of :func:`map_jobs` receives ``(time, payload)`` in this process.
+travels back over the worker's own connection to a listener in this process, on Dask
+through the worker's event log; either way the ``events`` handler of :func:`map_jobs`
+receives ``(time, payload)`` in this process. Each pool worker has a connection of its
+own, not a share of one ``multiprocessing.Queue``: a worker killed while it writes to
+a shared queue dies holding the queue's write lock, and every other worker then hangs
+at exit waiting for it (seen as a build that never ends after a worker was killed).
 
 Jobs are pure functions of their arguments (a table chunk depends only on the spec
 and its index), so the executor never changes a result, only where it is computed.
@@ -33,6 +37,7 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import os
+import secrets
 import sys
 import threading
 import time
@@ -40,6 +45,7 @@ from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
+from multiprocessing.connection import Client, Connection, Listener
 from typing import Any
 
 from simplehands._sigint import ignore_sigint, workers_ignore_sigint
@@ -49,15 +55,69 @@ EXECUTORS = ("auto", "inline", "processes", "dask")
 #: Pool restarts after dead workers before a build gives up.
 MAX_RESTARTS = 3
 
-#: In a pool worker started with an event queue: where :func:`post_event` puts events.
-_EVENT_QUEUE: Any = None
+#: In a pool worker started with an event channel: its connection to the parent.
+_EVENT_CONN: Connection | None = None
 
 
-def _init_worker(events: Any) -> None:
-    """Pool worker initializer: Ctrl-C is the parent's; events go to ``events``."""
-    global _EVENT_QUEUE
+def _init_worker(events: tuple[Any, bytes] | None) -> None:
+    """Pool worker initializer: Ctrl-C is the parent's; events go to the listener at
+    ``events`` (address, authkey), over a connection of this worker's own."""
+    global _EVENT_CONN
     ignore_sigint()
-    _EVENT_QUEUE = events
+    _EVENT_CONN = None if events is None else Client(events[0], authkey=events[1])
+
+
+class EventChannel:
+    """A listener in this process that hands pool workers' events to ``handler``.
+
+    Every worker connects once (:func:`_init_worker`) and sends ``(topic, time,
+    payload)`` tuples; one thread per connection reads them until the worker exits,
+    and the handler receives ``(time, payload)`` for events of ``topic``, one call at
+    a time. A worker that dies only ends its own connection.
+    """
+
+    def __init__(self, topic: str, handler: Callable[[Any], None]) -> None:
+        self._topic = topic
+        self._handler = handler
+        self._lock = threading.Lock()
+        self.authkey = secrets.token_bytes(16)
+        self._listener = Listener(authkey=self.authkey)
+        self.address = self._listener.address
+        self._closed = False
+        self._readers: list[threading.Thread] = []
+        threading.Thread(target=self._accept, name="simplehands-events", daemon=True).start()
+
+    def _accept(self) -> None:
+        while True:
+            try:
+                conn = self._listener.accept()
+            except (OSError, EOFError, multiprocessing.AuthenticationError):
+                if self._closed:
+                    return
+                continue  # a failed handshake: keep listening for the others
+            reader = threading.Thread(target=self._read, args=(conn,), daemon=True)
+            self._readers.append(reader)
+            reader.start()
+
+    def _read(self, conn: Connection) -> None:
+        with conn:
+            while True:
+                try:
+                    topic, when, payload = conn.recv()
+                except (EOFError, OSError):
+                    return  # the worker exited (or died)
+                if topic == self._topic and not self._closed:
+                    with self._lock:
+                        self._handler((when, payload))
+
+    def close(self, wait: float = 2.0) -> None:
+        """Stop listening; wait up to ``wait`` seconds for the events of workers that
+        have exited (their connections end), then drop whatever still arrives."""
+        self._listener.close()
+        deadline = time.monotonic() + wait
+        for reader in list(self._readers):
+            reader.join(timeout=max(deadline - time.monotonic(), 0.0))
+        self._closed = True
 
 
 def post_event(topic: str, payload: dict[str, Any]) -> bool:
@@ -66,8 +126,11 @@ def post_event(topic: str, payload: dict[str, Any]) -> bool:
     Returns whether there was anyone to send it to (a pool started with ``events``,
     or a Dask worker); in this process (``inline``) it does nothing.
     """
-    if _EVENT_QUEUE is not None:
-        _EVENT_QUEUE.put((topic, time.time(), payload))
+    if _EVENT_CONN is not None:
+        try:
+            _EVENT_CONN.send((topic, time.time(), payload))
+        except OSError:  # the parent stopped listening: progress is not worth a failure
+            return False
         return True
     if "distributed" in sys.modules:
         from distributed import get_worker
@@ -83,7 +146,7 @@ def post_event(topic: str, payload: dict[str, Any]) -> bool:
 
 def in_worker() -> bool:
     """Whether :func:`post_event` would reach a parent (a pool or Dask worker)."""
-    if _EVENT_QUEUE is not None:
+    if _EVENT_CONN is not None:
         return True
     if "distributed" not in sys.modules:
         return False
@@ -132,12 +195,15 @@ def choose_executor(
 
 
 @contextmanager
-def process_pool(workers: int, events: Any = None) -> Iterator[ProcessPoolExecutor]:
+def process_pool(workers: int, events: EventChannel | None = None) -> Iterator[ProcessPoolExecutor]:
     """A pool of ``workers`` spawned processes (MuJoCo and threads do not fork well);
-    their :func:`post_event` calls go to the queue ``events`` (a spawn-context queue)."""
+    their :func:`post_event` calls go to the channel ``events``."""
     ctx = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(
-        max_workers=max(workers, 1), mp_context=ctx, initializer=_init_worker, initargs=(events,)
+        max_workers=max(workers, 1),
+        mp_context=ctx,
+        initializer=_init_worker,
+        initargs=(None if events is None else (events.address, events.authkey),),
     )
     try:
         yield pool
@@ -203,26 +269,12 @@ def _run_processes(
     workers: int,
     events: tuple[str, Callable[[Any], None]] | None = None,
 ) -> None:
-    queue = listener = None
-    if events is not None:
-        topic, handler = events
-        queue = multiprocessing.get_context("spawn").Queue()
-
-        def listen() -> None:
-            # Until the sentinel: hand each event of ``topic`` to the handler, as
-            # Dask does (``(time, payload)``), from this thread.
-            while (item := queue.get()) is not None:
-                if item[0] == topic:
-                    handler((item[1], item[2]))
-
-        listener = threading.Thread(target=listen, name="simplehands-events", daemon=True)
-        listener.start()
+    channel = None if events is None else EventChannel(*events)
     try:
-        _run_pools(fn, jobs, on_result, workers, queue)
+        _run_pools(fn, jobs, on_result, workers, channel)
     finally:
-        if queue is not None and listener is not None:
-            queue.put(None)
-            listener.join(timeout=5.0)
+        if channel is not None:
+            channel.close()
 
 
 def _run_pools(
@@ -230,11 +282,11 @@ def _run_pools(
     jobs: list[tuple[Any, ...]],
     on_result: Callable[[Any], None],
     workers: int,
-    queue: Any,
+    channel: EventChannel | None,
 ) -> None:
     todo = dict(enumerate(jobs))
     for _ in range(MAX_RESTARTS + 1):
-        with process_pool(min(workers, len(todo)), queue) as pool:
+        with process_pool(min(workers, len(todo)), channel) as pool:
             futures: dict[Future[Any], int] = {pool.submit(fn, *job): i for i, job in todo.items()}
             broken = False
             pending = set(futures)
