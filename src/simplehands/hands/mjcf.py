@@ -17,7 +17,7 @@ The wrist (approach z, position x-y, yaw about z) is four joints in the *world* 
 above the palm body, each driven by an integrated-velocity servo: the controller sets
 a speed and MuJoCo integrates the target inside the step, so episodes step many times
 per Python call. The approach servo's force is limited (``wrist_force``): a compliant
-wrist that the floor can push up while the fingers sweep down (FACTS.md).
+wrist that the floor can push up while the fingers sweep down (a stiff one jams them).
 """
 
 from __future__ import annotations
@@ -54,7 +54,7 @@ def contact_solref(timestep: float) -> str:
 
 
 # Joint limits: the default solreflimit let a strong actuator overshoot by 0.06 rad;
-# 5 ms holds it within 0.01 rad (FACTS.md). (tuned)
+# 5 ms held it within 0.01 rad (measured on this hand). (tuned)
 LIMIT_SOLREF = "0.005 1"
 #: The pivot hub's axis along the hinge (finger frame y).
 HUB_QUAT = "0.7071067811865476 0.7071067811865476 0 0"
@@ -150,7 +150,7 @@ def hand_mjcf(
         fingers.append(f"""
           <body name="finger_{i}" pos="{_vec(px, py, 0.0)}" quat="{_vec(*q)}" gravcomp="1">
             <!-- solreflimit 5 ms: the default let the closing torque overshoot the limit
-                 by 0.06 rad; 5 ms holds it within 0.01 rad (FACTS.md). (tuned) -->
+                 by 0.06 rad; 5 ms held it within 0.01 rad (measured). (tuned) -->
             <joint name="finger_{i}" type="hinge" axis="0 -1 0"
                    range="{_vec(s.open_angle, s.close_limit)}" solreflimit="{LIMIT_SOLREF}"/>
             <geom name="finger_{i}" class="collision" type="capsule" size="{_f(s.finger_radius)}"

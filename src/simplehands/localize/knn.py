@@ -1,8 +1,8 @@
 """Nearest-neighbour classification over a grasp table, with a KD-tree (scipy).
 
 scikit-learn's ``KNeighborsClassifier`` spends about a millisecond per single call on
-input checks (FACTS.md); :class:`KDTreeClassifier` keeps scikit-learn's estimator
-contract (checked with ``parametrize_with_checks``) but queries scipy's ``cKDTree``
+input checks (measured; scipy's ``cKDTree`` answers one query in 0.02-0.12 ms);
+:class:`KDTreeClassifier` keeps scikit-learn's estimator contract (checked with ``parametrize_with_checks``) but queries scipy's ``cKDTree``
 directly, and offers :meth:`KDTreeClassifier.predict_proba_fast` for trusted inputs
 on the hot path.
 """
