@@ -111,22 +111,24 @@ def full_localizer(rng: np.random.Generator) -> None:
     poses = np.concatenate([0.002 * rng.normal(size=(n, 3)), quats[kinds]], axis=1)
     sym = make_object("prism345").symmetry
     settings = LocalizerSettings(use_actuator=False)
-    model = Localizer(settings, sym)
+    model = Localizer.from_settings(settings, sym)
     t_fit = best(lambda: model.fit(X, held, poses), repeat=1)
     Q = X[:10_000]
-    t_one = best(lambda: model.predict(Q[:1]), repeat=50)
-    t_batch = best(lambda: model.predict(Q), repeat=5)
+    t_one = best(lambda: model.localize(Q[:1]), repeat=50)
+    t_batch = best(lambda: model.localize(Q), repeat=5)
     # The part of the old path that the shared query removed: a second tree query of
     # every row, over the single-object grasps.
-    trees = model._fitted.trees
+    trees = model.trees
     assert trees.class_clf is not None
     t_count_query = best(lambda: trees.count_clf._neighbors(Q))
     t_class_query = best(lambda: trees.class_clf._neighbors(Q))  # type: ignore[union-attr]
-    fit = model._fitted
+    fit = model
     k = settings.n_neighbors
-    t_brute = best(lambda: brute_force_localize(X, fit.counts, fit.classes, Q[:200], k), 2) * 50
-    count_bf, class_bf = brute_force_localize(X, fit.counts, fit.classes, Q[:200], k)
-    pred = model.predict(Q[:200])
+    t_brute = (
+        best(lambda: brute_force_localize(X, fit.counts_, fit.pose_classes_, Q[:200], k), 2) * 50
+    )
+    count_bf, class_bf = brute_force_localize(X, fit.counts_, fit.pose_classes_, Q[:200], k)
+    pred = model.localize(Q[:200])
     agree = np.mean((pred.count == count_bf) & (pred.pose_class == class_bf))
     print(f"Localizer fit, 10^5 rows (classes, 5-fold calibration) {t_fit:7.2f} s (target < 10 s)")
     print(f"Localizer predict, one grasp      {t_one * 1e3:9.2f} ms   (target < 1 ms)")

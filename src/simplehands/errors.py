@@ -8,6 +8,7 @@ is allowed (``ParameterError``).
 from __future__ import annotations
 
 import math
+from dataclasses import MISSING, dataclass, field, fields
 from typing import Any
 
 
@@ -98,3 +99,82 @@ def check_int_range(name: str, value: int, low: int, high: int | None = None) ->
         allowed = f"an integer >= {low}" if high is None else f"an integer in [{low}, {high}]"
         raise ParameterError(name, value, allowed)
     return v
+
+
+@dataclass(frozen=True, slots=True)
+class Rule:
+    """What one field of a spec may hold, checked by :func:`check_fields`.
+
+    Attached to a dataclass field with :func:`checked` (``field(metadata=...)``), so
+    that a spec states its bounds beside its fields and one function checks them all
+    instead of a ``check_*`` call per field in every ``__post_init__``.
+
+    Parameters
+    ----------
+    kind : {"int", "number", "choice"}
+        An integer (not a bool), a finite number, or one of ``choices``.
+    low, high : float or None
+        Bounds, inclusive unless ``low_open`` / ``high_open``; ``None``: unbounded.
+    choices : tuple of str
+        The allowed values of a ``"choice"``.
+    allowed : str
+        What the error says is allowed; ``""``: written from the bounds.
+    """
+
+    kind: str
+    low: float | None = None
+    high: float | None = None
+    low_open: bool = False
+    high_open: bool = False
+    choices: tuple[str, ...] = ()
+    allowed: str = ""
+
+    def describe(self) -> str:
+        """What is allowed, as the error message says it."""
+        if self.allowed:
+            return self.allowed
+        if self.kind == "choice":
+            return f"one of {', '.join(self.choices)}"
+        noun = "an integer" if self.kind == "int" else "a number"
+        if self.low is not None and self.high is not None:
+            lo, hi = ("(" if self.low_open else "["), (")" if self.high_open else "]")
+            return f"{noun} in {lo}{self.low:g}, {self.high:g}{hi}"
+        if self.low is not None:
+            op = ">" if self.low_open else ">="
+            noun = "an integer" if self.kind == "int" else "a finite number"
+            return f"{noun} {op} {self.low:g}"
+        return "a finite number" if self.kind == "number" else noun
+
+    def ok(self, value: Any) -> bool:
+        """Whether ``value`` satisfies the rule."""
+        if self.kind == "choice":
+            return isinstance(value, str) and value in self.choices
+        if isinstance(value, bool):
+            return False
+        if self.kind == "int" and not isinstance(value, int):
+            return False
+        if not isinstance(value, int | float) or not math.isfinite(value):
+            return False
+        if self.low is not None and (value <= self.low if self.low_open else value < self.low):
+            return False
+        return not (
+            self.high is not None and (value >= self.high if self.high_open else value > self.high)
+        )
+
+
+def checked(rule: Rule, default: Any = MISSING, **kwargs: Any) -> Any:
+    """A dataclass ``field`` carrying ``rule`` for :func:`check_fields`."""
+    return field(default=default, metadata={"rule": rule}, **kwargs)
+
+
+def check_fields(spec: Any, prefix: str = "") -> None:
+    """Raise :class:`ParameterError` for the first field of ``spec`` that breaks its rule.
+
+    The error names the field as ``prefix + name`` (e.g. ``"sampler.kind"``).
+    """
+    for f in fields(spec):
+        rule = f.metadata.get("rule")
+        if rule is not None:
+            value = getattr(spec, f.name)
+            if not rule.ok(value):
+                raise ParameterError(prefix + f.name, value, rule.describe())

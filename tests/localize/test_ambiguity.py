@@ -22,7 +22,9 @@ def _model(encoder_centres: list[list[float]], n: int = 60) -> Localizer:
             X.append(np.asarray(centre) + 0.01 * rng.normal(size=3))
     s = LocalizerSettings(n_neighbors=9, use_actuator=False)
     counts = np.ones(len(X), dtype=np.int64)
-    return Localizer(s, make_object("box").symmetry).fit(np.array(X), counts, np.array(poses))
+    return Localizer.from_settings(s, make_object("box").symmetry).fit(
+        np.array(X), counts, np.array(poses)
+    )
 
 
 def test_classes_read_alike_are_flagged_and_apart_are_not() -> None:
@@ -37,7 +39,7 @@ def test_classes_read_alike_are_flagged_and_apart_are_not() -> None:
     assert pair["flagged"] and pair["overlap"] > 0.8
     a, b = pair["classes"]
     assert {a, b} == set(flagged_classes(model))
-    assert model._fitted.classes[pair["example"]] in (a, b)
+    assert model.pose_classes_[pair["example"]] in (a, b)
 
 
 def test_separated_classes_have_no_overlap() -> None:

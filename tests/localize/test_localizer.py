@@ -13,6 +13,7 @@ from simplehands.geometry.poses import pose_error
 from simplehands.geometry.rotations import quat_from_axis_angle, quat_multiply
 from simplehands.localize.classes import find_pose_classes
 from simplehands.localize.localizer import Localizer, LocalizerSettings, assign_classes
+from simplehands.localize.truth import out_of_fold
 
 BOX = make_object("box")
 
@@ -77,10 +78,12 @@ def test_pose_classes_are_found_modulo_symmetry() -> None:
 def test_localizer_accuracy_calibration_and_round_trip(tmp_path: Path) -> None:
     rng = np.random.default_rng(1)
     enc, held, final, _ = synthetic_table(3000, rng=rng)
-    model = Localizer(LocalizerSettings(use_actuator=False), BOX.symmetry).fit(enc, held, final)
+    model = Localizer.from_settings(LocalizerSettings(use_actuator=False), BOX.symmetry).fit(
+        enc, held, final
+    )
     assert model.n_classes == 3
     enc_t, held_t, final_t, _ = synthetic_table(1000, rng=rng)
-    pred = model.predict(enc_t)
+    pred = model.localize(enc_t)
     assert np.mean(pred.count == np.minimum(held_t, 2)) > 0.99
     accepted = pred.accept
     assert accepted.mean() > 0.5
@@ -89,7 +92,7 @@ def test_localizer_accuracy_calibration_and_round_trip(tmp_path: Path) -> None:
     dist, ang = pose_error(pred.pose[accepted], final_t[accepted], BOX.symmetry)
     assert np.percentile(dist, 95) < 0.003 and np.percentile(ang, 95) < np.radians(5)
     saved = model.save(tmp_path / "model.npz")
-    again = Localizer.load(saved, lambda meta: BOX.symmetry).predict(enc_t)
+    again = Localizer.load(saved, lambda meta: BOX.symmetry).localize(enc_t)
     np.testing.assert_array_equal(again.accept, pred.accept)
     np.testing.assert_allclose(again.confidence, pred.confidence)
 
@@ -97,9 +100,11 @@ def test_localizer_accuracy_calibration_and_round_trip(tmp_path: Path) -> None:
 def test_overlapping_classes_are_flagged_not_guessed() -> None:
     rng = np.random.default_rng(2)
     enc, held, final, _ = synthetic_table(3000, rng=rng, overlap=True)
-    model = Localizer(LocalizerSettings(use_actuator=False), BOX.symmetry).fit(enc, held, final)
+    model = Localizer.from_settings(LocalizerSettings(use_actuator=False), BOX.symmetry).fit(
+        enc, held, final
+    )
     enc_t, _, _, truth_t = synthetic_table(1000, rng=rng, overlap=True)
-    pred = model.predict(enc_t)
+    pred = model.localize(enc_t)
     shared = (truth_t == 1) | (truth_t == 2)
     assert pred.ambiguous[shared].mean() > 0.9
     assert not np.any(pred.accept[shared])
@@ -109,11 +114,13 @@ def test_overlapping_classes_are_flagged_not_guessed() -> None:
 def test_bad_queries() -> None:
     rng = np.random.default_rng(3)
     enc, held, final, _ = synthetic_table(300, rng=rng)
-    model = Localizer(LocalizerSettings(use_actuator=False), BOX.symmetry).fit(enc, held, final)
+    model = Localizer.from_settings(LocalizerSettings(use_actuator=False), BOX.symmetry).fit(
+        enc, held, final
+    )
     with pytest.raises(ParameterError, match="encoders"):
-        model.predict([0.1, 0.2])
+        model.localize([0.1, 0.2])
     with pytest.raises(ParameterError, match="NaN"):
-        model.predict([0.1, np.nan, 0.3])
+        model.localize([0.1, np.nan, 0.3])
 
 
 def test_subsampled_clustering_gives_the_same_classes() -> None:
@@ -162,10 +169,12 @@ def test_confidence_is_calibrated_on_a_held_out_table() -> None:
         return enc + 0.06 * rng.normal(size=enc.shape), held, final, truth
 
     enc, held, final, _ = noisy(6000)
-    model = Localizer(LocalizerSettings(use_actuator=False, n_neighbors=25), BOX.symmetry)
+    model = Localizer.from_settings(
+        LocalizerSettings(use_actuator=False, n_neighbors=25), BOX.symmetry
+    )
     model.fit(enc, held, final)
     enc_t, held_t, final_t, _ = noisy(4000)
-    pred = model.predict(enc_t)
+    pred = model.localize(enc_t)
     truth = np.where(held_t == 1, assign_classes(model, final_t), -1)
     right = (held_t == 1) & (pred.pose_class == truth) & (truth >= 0)
     assert 0.2 < pred.confidence.mean() < 0.95  # not a trivial, all-certain case
@@ -194,11 +203,13 @@ def test_calibration_scores_what_evaluation_scores() -> None:
     poses[n_core + 2, :3] = (2.5 * s.position_tol, 0.0, 0.0)
     # The same encoder readings for all: the outliers are read as the core's class.
     X = 0.5 + 1e-4 * rng.normal(size=(n_core + 3, 3))
-    model = Localizer(s, sym).fit(X, np.ones(n_core + 3, dtype=np.int64), poses)
-    fit = model._fitted
-    assert np.all(fit.classes[n_core:] == -1)  # noise points of the clustering
+    model = Localizer.from_settings(s, sym).fit(X, np.ones(n_core + 3, dtype=np.int64), poses)
+    fit = model
+    assert np.all(fit.pose_classes_[n_core:] == -1)  # noise points of the clustering
     assert assign_classes(model, poses[n_core:]).tolist() == [0, 0, -1]
-    _, _, raw_a, ok_a = model._out_of_fold(X, fit.counts, fit.classes, poses, fit.canonical)
+    _, _, raw_a, ok_a = out_of_fold(
+        X, fit.counts_, fit.pose_classes_, poses, fit._canonical, model.group, model.settings
+    )
     assert np.all(raw_a > 0)  # every row is read as one object of the core class
     assert ok_a.tolist() == [True] * (n_core + 2) + [False]
 
@@ -217,16 +228,18 @@ def test_the_wrist_load_tells_a_stacked_pair_from_one_part() -> None:
     poses = np.zeros((n, 7))
     poses[:, 3] = 1.0
     sym = make_object("box").symmetry
-    plain = Localizer(LocalizerSettings(use_actuator=False), sym).fit(enc, counts, poses)
-    loaded = Localizer(LocalizerSettings(use_actuator=False, use_load=True), sym).fit(
+    plain = Localizer.from_settings(LocalizerSettings(use_actuator=False), sym).fit(
+        enc, counts, poses
+    )
+    loaded = Localizer.from_settings(LocalizerSettings(use_actuator=False, use_load=True), sym).fit(
         np.column_stack([enc, load]), counts, poses
     )
-    assert loaded._fitted.load_unit == pytest.approx(weight, rel=0.05)
+    assert loaded.load_unit_ == pytest.approx(weight, rel=0.05)
     test_counts = np.repeat([1, 2], 100)
     t_enc = 0.6 + 0.05 * rng.normal(size=(200, 3))
     t_load = test_counts * weight + 0.005 * rng.normal(size=200)
-    acc_plain = np.mean(plain.predict(t_enc).count == test_counts)
-    acc_load = np.mean(loaded.predict(np.column_stack([t_enc, t_load])).count == test_counts)
+    acc_plain = np.mean(plain.localize(t_enc).count == test_counts)
+    acc_load = np.mean(loaded.localize(np.column_stack([t_enc, t_load])).count == test_counts)
     assert acc_load == 1.0
     assert 0.3 < acc_plain < 0.7  # chance between one and two
 
@@ -238,13 +251,13 @@ def test_load_unit_survives_a_round_trip(tmp_path: Path) -> None:
     poses = np.zeros((80, 7))
     poses[:, 3] = 1.0
     sym = make_object("box").symmetry
-    model = Localizer(LocalizerSettings(use_actuator=False, use_load=True), sym).fit(
+    model = Localizer.from_settings(LocalizerSettings(use_actuator=False, use_load=True), sym).fit(
         X, counts, poses
     )
     model.save(tmp_path / "m.npz")
     again = Localizer.load(tmp_path / "m.npz", lambda meta: sym)
-    assert again._fitted.load_unit == model._fitted.load_unit
-    assert np.array_equal(again.predict(X).count, model.predict(X).count)
+    assert again.load_unit_ == model.load_unit_
+    assert np.array_equal(again.localize(X).count, model.localize(X).count)
 
 
 @pytest.mark.parametrize("use_load", [False, True])
@@ -259,13 +272,15 @@ def test_a_table_with_no_single_grasp_gives_a_model_that_never_accepts(use_load:
     enc, held, final = enc[keep], held[keep], final[keep]
     if use_load:
         enc = np.column_stack([enc, 0.27 * held])  # N: the weight held
-    model = Localizer(LocalizerSettings(use_actuator=False, use_load=use_load), BOX.symmetry)
+    model = Localizer.from_settings(
+        LocalizerSettings(use_actuator=False, use_load=use_load), BOX.symmetry
+    )
     with pytest.warns(SimpleHandsWarning, match="no single-object grasp"):
         model.fit(enc, held, final)
     test_enc, test_held, _, _ = synthetic_table(200, rng=rng)
     if use_load:
         test_enc = np.column_stack([test_enc, 0.27 * test_held])
-    pred = model.predict(test_enc)
+    pred = model.localize(test_enc)
     assert not np.any(pred.accept)
     assert np.all(pred.pose_class == -1)
     # The count is still learned: empty and two-part grasps are told apart.

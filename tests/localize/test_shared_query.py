@@ -14,6 +14,7 @@ from test_localizer import BOX, synthetic_table
 
 from simplehands.localize.localizer import Localizer, LocalizerSettings
 from simplehands.localize.poses import mean_pose
+from simplehands.localize.trees import raw_predict
 
 #: Vote shares are ratios of small integers computed the same way: equal to rounding.
 SHARE_TOL = 1e-12
@@ -24,8 +25,8 @@ POSE_TOL = 1e-10
 
 def brute_force(model: Localizer, Q: np.ndarray) -> dict[str, np.ndarray]:
     """The localizer's raw votes from a full scan of the table (no KD-tree)."""
-    fit = model._fitted
-    X, counts, classes = fit.features, fit.counts, fit.classes
+    fit = model
+    X, counts, classes = fit.features_, fit.counts_, fit.pose_classes_
     k = model.settings.n_neighbors
     d = np.linalg.norm(Q[:, None, :] - X[None, :, :], axis=2)
     nearest = np.argsort(d, axis=1)[:, : min(k, X.shape[0])]
@@ -48,7 +49,7 @@ def brute_force(model: Localizer, Q: np.ndarray) -> dict[str, np.ndarray]:
     pose = np.full((Q.shape[0], 7), np.nan)
     for i in np.nonzero(pose_class >= 0)[0]:
         members = near_single[i][classes[near_single[i]] == pose_class[i]]
-        pose[i] = mean_pose(fit.poses[members], model.symmetry)
+        pose[i] = mean_pose(fit.poses_[members], model.symmetry)
     return {
         "count": count,
         "count_share": p[rows, count],
@@ -61,7 +62,7 @@ def brute_force(model: Localizer, Q: np.ndarray) -> dict[str, np.ndarray]:
 
 
 def _compare(model: Localizer, Q: np.ndarray) -> dict[str, np.ndarray]:
-    raw = model._raw_predict(Q, model._fitted.trees)
+    raw = raw_predict(Q, model.trees)
     ref = brute_force(model, Q)
     np.testing.assert_array_equal(raw["count"], ref["count"])
     np.testing.assert_array_equal(raw["pose_class"], ref["pose_class"])
@@ -70,7 +71,7 @@ def _compare(model: Localizer, Q: np.ndarray) -> dict[str, np.ndarray]:
     # The runner-up share is only used where a class is predicted.
     has = ref["pose_class"] >= 0
     np.testing.assert_allclose(raw["second_share"][has], ref["second_share"][has], atol=SHARE_TOL)
-    np.testing.assert_allclose(model.predict(Q).pose, ref["pose"], atol=POSE_TOL)
+    np.testing.assert_allclose(model.localize(Q).pose, ref["pose"], atol=POSE_TOL)
     return ref
 
 
@@ -80,7 +81,9 @@ def test_shared_query_and_fallback_match_a_full_scan() -> None:
     rng = np.random.default_rng(20)
     enc, held, final, _ = synthetic_table(1500, rng=rng)
     enc = enc + 0.25 * rng.normal(size=enc.shape)
-    model = Localizer(LocalizerSettings(use_actuator=False, n_neighbors=9), BOX.symmetry)
+    model = Localizer.from_settings(
+        LocalizerSettings(use_actuator=False, n_neighbors=9), BOX.symmetry
+    )
     model.fit(enc, held, final)
     Q = enc[:400] + 0.05 * rng.normal(size=(400, 3))
     ref = _compare(model, Q)
@@ -101,7 +104,7 @@ def test_fewer_single_grasps_than_neighbours() -> None:
     poses = np.full((x.size, 7), np.nan)
     poses[:6] = final[truth == 0][:6]
     settings = LocalizerSettings(use_actuator=False, n_neighbors=10, min_class_size=1)
-    model = Localizer(settings, BOX.symmetry).fit(enc, held, poses)
+    model = Localizer.from_settings(settings, BOX.symmetry).fit(enc, held, poses)
     Q = np.zeros((100, 3))
     Q[:, 0] = 0.01 * rng.uniform(-2.0, 14.0, size=100)
     ref = _compare(model, Q)
@@ -113,11 +116,13 @@ def test_batch_equals_one_by_one(n_query: int) -> None:
     # 700 is above knn.PARALLEL_BATCH, so the batch is queried on all cores.
     rng = np.random.default_rng(22)
     enc, held, final, _ = synthetic_table(1200, rng=rng)
-    model = Localizer(LocalizerSettings(use_actuator=False), BOX.symmetry).fit(enc, held, final)
+    model = Localizer.from_settings(LocalizerSettings(use_actuator=False), BOX.symmetry).fit(
+        enc, held, final
+    )
     Q = enc[:n_query] + 0.03 * rng.normal(size=(n_query, 3))
-    batch = model.predict(Q)
+    batch = model.localize(Q)
     for i in range(0, n_query, 50):
-        one, row = model.predict(Q[i]).row(0), batch.row(i)
+        one, row = model.localize(Q[i]).row(0), batch.row(i)
         pose_one, pose_row = one.pop("pose"), row.pop("pose")
         assert one == row
         # Large batches average poses by the certified power iteration, one grasp by
@@ -140,10 +145,12 @@ def test_count_confidence_is_calibrated_out_of_fold() -> None:
         return enc + 0.25 * rng.normal(size=enc.shape), held, final
 
     enc, held, final = noisy(6000)
-    model = Localizer(LocalizerSettings(use_actuator=False, n_neighbors=5), BOX.symmetry)
+    model = Localizer.from_settings(
+        LocalizerSettings(use_actuator=False, n_neighbors=5), BOX.symmetry
+    )
     model.fit(enc, held, final)
     enc_t, held_t, _ = noisy(4000)
-    pred = model.predict(enc_t)
+    pred = model.localize(enc_t)
     right = pred.count == np.minimum(held_t, 2)
     assert 0.8 < right.mean() < 0.97  # overlapping, not a trivial case
     assert reliability_curve(pred.count_confidence, right)["ece"][0] < 0.02

@@ -43,7 +43,7 @@ def main(out: Path) -> dict[str, Any]:
     result: dict[str, Any] = {}
 
     good = model.read_bytes()
-    ref = load_model(model)._fitted
+    ref = load_model(model)
     tally = {"bytes": len(good), "refused": 0, "identical": 0, "wrong": [], "other": []}
     damaged_path = tmp / "x.npz"
     for i in range(len(good)):
@@ -51,14 +51,14 @@ def main(out: Path) -> dict[str, Any]:
         b[i] ^= 0xFF
         damaged_path.write_bytes(bytes(b))
         try:
-            fit = load_model(damaged_path)._fitted
+            fit = load_model(damaged_path)
         except SimpleHandsError:
             tally["refused"] += 1
             continue
         except Exception as exc:
             tally["other"].append(f"{i}: {type(exc).__name__}")
             continue
-        names = ("features", "counts", "classes", "poses", "representatives")
+        names = ("features_", "counts_", "pose_classes_", "poses_", "representatives_")
         same = all(np.array_equal(getattr(fit, n), getattr(ref, n), equal_nan=True) for n in names)
         if same:
             tally["identical"] += 1

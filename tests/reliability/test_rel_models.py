@@ -39,6 +39,16 @@ def arrays_of(data: bytes) -> dict[str, np.ndarray[Any, Any]]:
         return {k: z[k] for k in z.files}
 
 
+#: The model file's arrays and the fitted attributes of the localizer they load into.
+FILE_ATTRS = {
+    "features": "features_",
+    "counts": "counts_",
+    "classes": "pose_classes_",
+    "poses": "poses_",
+    "representatives": "representatives_",
+}
+
+
 def write_npz(path: Path, arrays: dict[str, Any], *, redigest: bool = True) -> None:
     arrays = {k: v for k, v in arrays.items() if k != "digest"}
     if redigest:
@@ -51,7 +61,7 @@ def test_a_saved_model_round_trips(model_bytes: bytes, tmp_path: Path) -> None:
     path.write_bytes(model_bytes)
     model = load_model(path)
     saved = arrays_of(model_bytes)
-    np.testing.assert_array_equal(model._fitted.features, saved["features"])
+    np.testing.assert_array_equal(model.features_, saved["features"])
     assert "digest" in saved and len(saved["digest"]) == 64
 
 
@@ -65,13 +75,13 @@ def test_every_byte_flipped_is_refused_or_harmless(model_bytes: bytes, tmp_path:
         damaged[pos] ^= 0xFF
         path.write_bytes(bytes(damaged))
         try:
-            fit = load_model(path)._fitted
+            fit = load_model(path)
         except SimpleHandsError as exc:
             assert str(exc).startswith("model=") and "\n" not in str(exc)
             refused += 1
             continue
-        for name in ("features", "counts", "classes", "poses", "representatives"):
-            np.testing.assert_array_equal(getattr(fit, name), saved[name], err_msg=f"{pos}")
+        for name, attr in FILE_ATTRS.items():
+            np.testing.assert_array_equal(getattr(fit, attr), saved[name], err_msg=f"{pos}")
     assert refused > len(model_bytes) // 2  # most bytes matter; the rest are bookkeeping
 
 
@@ -96,10 +106,10 @@ def test_a_flipped_byte_is_refused_or_harmless(
         assert str(exc).startswith(f"model={str(path)!r}") and "\n" not in str(exc)
         return
     saved = arrays_of(model_bytes)
-    fit = model._fitted
-    np.testing.assert_array_equal(fit.features, saved["features"])
-    np.testing.assert_array_equal(fit.poses, saved["poses"])
-    np.testing.assert_array_equal(fit.classes, saved["classes"])
+    fit = model
+    np.testing.assert_array_equal(fit.features_, saved["features"])
+    np.testing.assert_array_equal(fit.poses_, saved["poses"])
+    np.testing.assert_array_equal(fit.pose_classes_, saved["classes"])
 
 
 @given(cut=st.integers(0, 10_000))

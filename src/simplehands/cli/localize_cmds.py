@@ -113,7 +113,7 @@ def fit(table_dirs: tuple[Path, ...], out_file: Path, as_json: bool, **settings:
     model.save(out_file)
     result = {
         "model": str(out_file),
-        "samples": int(model._fitted.features.shape[0]),
+        "samples": int(model.features_.shape[0]),
         "pose_classes": model.n_classes,
         "representatives": model.representatives,
     }
@@ -209,7 +209,7 @@ def predict(
     )
     if len(encoders) != n_enc:
         raise ParameterError("--encoders", list(encoders), f"{n_enc} values (one per finger)")
-    row = model.predict([values]).row(0)
+    row = model.localize([values]).row(0)
     emit(row, as_json)
 
 

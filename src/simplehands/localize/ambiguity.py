@@ -98,13 +98,12 @@ def class_overlaps(model: Localizer, *, min_overlap: float = MIN_OVERLAP) -> lis
         As :func:`label_overlaps` (``example`` a training index), plus the
         ``representatives`` of a and b.
     """
-    fit = model._fitted
-    single = fit.single
+    single = model.single
     if single.size == 0 or model.n_classes < 2:
         return []
     pairs = label_overlaps(
-        fit.features[single],
-        fit.classes[single],
+        model.features_[single],
+        model.pose_classes_[single],
         n_neighbors=model.settings.n_neighbors,
         share=model.settings.ambiguity_share,
         min_overlap=min_overlap,
@@ -112,7 +111,8 @@ def class_overlaps(model: Localizer, *, min_overlap: float = MIN_OVERLAP) -> lis
     for p in pairs:
         a, b = p["classes"]
         p["example"] = int(single[p["example"]])
-        p["representatives"] = [fit.representatives[a].tolist(), fit.representatives[b].tolist()]
+        reps = model.representatives_
+        p["representatives"] = [reps[a].tolist(), reps[b].tolist()]
     return pairs
 
 

@@ -66,7 +66,7 @@ def predict_batch(model: Localizer, path: str | Path, out: str | Path | None) ->
     dict
         ``rows`` (count) and ``predictions`` (one dict a row, as ``predict`` prints).
     """
-    pred = model.predict(batch_features(model, path))
+    pred = model.localize(batch_features(model, path))
     rows = [pred.row(i) for i in range(len(pred.count))]
     if out is not None:
         buf = io.StringIO()

@@ -19,6 +19,7 @@ from simplehands.localize.calibration import reliability_curve
 from simplehands.localize.features import check_columns, perturb, table_features, table_poses
 from simplehands.localize.localizer import Localizer, assign_classes
 from simplehands.localize.poses import within_tolerance
+from simplehands.localize.settings import Localization
 
 #: Thresholds of the accuracy-against-coverage curve.
 CURVE_THRESHOLDS = tuple(float(t) for t in np.round(np.linspace(0.0, 0.99, 34), 3))
@@ -59,7 +60,7 @@ def evaluate(
     counts = np.minimum(np.asarray(table.column("n_held").to_pylist(), dtype=np.int64), 2)
     poses = table_poses(table)
     truth = np.where(counts == 1, assign_classes(model, poses), -1)
-    pred = model.predict(X)
+    pred = model.localize(X)
     thr = model.settings.threshold if threshold is None else float(threshold)
     accept = _accept(pred, thr)
     class_right = (counts == 1) & (truth >= 0) & (pred.pose_class == truth)
@@ -68,7 +69,7 @@ def evaluate(
     # tolerances of the truth; the strict class-only rate is reported too.
     s = model.settings
     close = (counts == 1) & within_tolerance(
-        pred.pose, poses, model.symmetry, s.position_tol, s.angle_tol
+        pred.pose, poses, model.group, s.position_tol, s.angle_tol
     )
     right = class_right | close
 
@@ -78,16 +79,6 @@ def evaluate(
     single = counts == 1
     clear = single & (truth >= 0) & ~np.isin(truth, list(flagged))
     err_mm, err_deg = _pose_errors(model, pred.pose, poses, accept & single)
-    curve = []
-    for t in CURVE_THRESHOLDS:
-        a = _accept(pred, t)
-        curve.append(
-            {
-                "threshold": t,
-                "coverage": float(a.mean()) if a.size else 0.0,
-                "precision": float(right[a].mean()) if np.any(a) else None,
-            }
-        )
     return {
         "samples": int(counts.size),
         "threshold": thr,
@@ -104,12 +95,27 @@ def evaluate(
         "pose_error_mm_p90": _pct(err_mm, 90),
         "pose_error_deg_p50": _pct(err_deg, 50),
         "pose_error_deg_p90": _pct(err_deg, 90),
-        "curve": curve,
+        "curve": _curve(pred, right),
         "reliability": reliability_curve(pred.confidence, right),
     }
 
 
-def _accept(pred: Any, threshold: float) -> NDArray[np.bool_]:
+def _curve(pred: Localization, right: NDArray[np.bool_]) -> list[dict[str, Any]]:
+    """Coverage and precision of the acceptances at every threshold of the curve."""
+    curve = []
+    for t in CURVE_THRESHOLDS:
+        a = _accept(pred, t)
+        curve.append(
+            {
+                "threshold": t,
+                "coverage": float(a.mean()) if a.size else 0.0,
+                "precision": float(right[a].mean()) if np.any(a) else None,
+            }
+        )
+    return curve
+
+
+def _accept(pred: Localization, threshold: float) -> NDArray[np.bool_]:
     return np.asarray(
         (pred.count == 1)
         & (pred.pose_class >= 0)
@@ -124,7 +130,7 @@ def _pose_errors(
     sel = sel & np.all(np.isfinite(est), axis=1) & np.all(np.isfinite(true), axis=1)
     if not np.any(sel):
         return np.zeros(0), np.zeros(0)
-    dist, ang = pose_error(est[sel], true[sel], model.symmetry)
+    dist, ang = pose_error(est[sel], true[sel], model.group)
     return 1e3 * dist, np.degrees(ang)
 
 

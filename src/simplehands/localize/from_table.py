@@ -49,7 +49,7 @@ def fit_table(
     table = table.filter(pa.array(ok))
     if table.num_rows == 0:
         raise SimpleHandsError("table has no rows that did not diverge to fit on")
-    model = Localizer(
+    model = Localizer.from_settings(
         settings, object_symmetry(spec.objects, spec.object_overrides), model_meta(table, spec)
     )
     return model.fit(
@@ -69,7 +69,7 @@ def load_model(path: str | Path) -> Localizer:
 def check_same_hand(model: Localizer, table: pa.Table) -> None:
     """Refuse a table made with a different hand than the model's."""
     digests = sorted(set(table.column("hand_digest").to_pylist()))
-    expected = model.meta.get("hand_digest")
+    expected = (model.meta or {}).get("hand_digest")
     if digests != ([expected] if isinstance(expected, str) else expected):
         raise SimpleHandsError(
             f"the model was fitted for hand {expected}, but the table is of hand(s) "

@@ -2,9 +2,9 @@
 
 scikit-learn's ``KNeighborsClassifier`` spends about a millisecond per single call on
 input checks (measured; scipy's ``cKDTree`` answers one query in 0.02-0.12 ms);
-:class:`KDTreeClassifier` keeps scikit-learn's estimator contract (checked with ``parametrize_with_checks``) but queries scipy's ``cKDTree``
-directly, and offers :meth:`KDTreeClassifier.predict_proba_fast` for trusted inputs
-on the hot path.
+:class:`KDTreeClassifier` keeps scikit-learn's estimator contract (checked with
+``parametrize_with_checks``) but queries scipy's ``cKDTree`` directly, and offers
+:meth:`KDTreeClassifier.predict_proba_fast` for trusted inputs on the hot path.
 """
 
 from __future__ import annotations
@@ -56,7 +56,8 @@ class KDTreeClassifier(ClassifierMixin, BaseEstimator):  # type: ignore[misc]
 
     def fit(self, X: ArrayLike, y: ArrayLike) -> KDTreeClassifier:
         """Store the training set and build the tree; returns ``self``."""
-        X, y = validate_data(self, X, y, dtype=np.float64)
+        Xa: NDArray[np.float64]
+        Xa, y = validate_data(self, X, y, dtype=np.float64)
         check_classification_targets(y)
         if not (isinstance(self.n_neighbors, int | np.integer) and self.n_neighbors >= 1):
             raise ValueError(f"n_neighbors={self.n_neighbors!r}: expected an integer >= 1")
@@ -64,11 +65,11 @@ class KDTreeClassifier(ClassifierMixin, BaseEstimator):  # type: ignore[misc]
             raise ValueError(f"prior={self.prior!r}: expected a finite number >= 0")
         self.classes_, self.labels_ = np.unique(y, return_inverse=True)
         if self.scale:
-            std = X.std(axis=0)
+            std = Xa.std(axis=0)
             self.scale_ = np.where(std > 0, std, 1.0)
         else:
-            self.scale_ = np.ones(X.shape[1])
-        self.tree_ = cKDTree(X / self.scale_)
+            self.scale_ = np.ones(Xa.shape[1])
+        self.tree_ = cKDTree(Xa / self.scale_)
         return self
 
     def _neighbors(self, Z: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.intp]]:

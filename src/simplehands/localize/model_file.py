@@ -22,7 +22,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from simplehands._atomic import atomic_path
 from simplehands.errors import SimpleHandsError
+from simplehands.localize.settings import LocalizerSettings
+
+#: Version of the model file: 2 adds a content digest, checked on load.
+FORMAT_VERSION = 2
 
 #: Largest model file read, and largest total of its uncompressed arrays (bytes).
 MAX_FILE_BYTES = 2**30
@@ -58,6 +63,62 @@ def content_digest(arrays: Mapping[str, NDArray[Any]]) -> str:
 def digest_array(arrays: Mapping[str, NDArray[Any]]) -> NDArray[np.uint8]:
     """The ``digest`` member to save beside ``arrays``."""
     return np.frombuffer(content_digest(arrays).encode(), dtype=np.uint8)
+
+
+def model_arrays(model: Any) -> dict[str, NDArray[Any]]:
+    """The arrays a fitted :class:`~simplehands.localize.Localizer` is saved as."""
+    return {
+        "features": model.features_,
+        "counts": model.counts_,
+        "classes": model.pose_classes_,
+        "poses": model.poses_,
+        "representatives": model.representatives_,
+        "count_map_x": model.count_map_.x,
+        "count_map_y": model.count_map_.y,
+        "accept_map_x": model.accept_map_.x,
+        "accept_map_y": model.accept_map_.y,
+        "load_unit": np.array([model.load_unit_]),
+    }
+
+
+def write_model_file(path: Path, arrays: Mapping[str, NDArray[Any]], doc: dict[str, Any]) -> Path:
+    """Write ``arrays`` and the settings document ``doc`` (+ format and digest) atomically."""
+    text = json.dumps({"format_version": FORMAT_VERSION, **doc})
+    members = dict(arrays, settings_json=np.frombuffer(text.encode(), dtype=np.uint8))
+    members = {k: np.ascontiguousarray(v) for k, v in members.items()}
+    with atomic_path(path) as tmp, open(tmp, "wb") as fh:
+        # numpy's stub types **kwds as its allow_pickle flag; they are arrays here.
+        np.savez_compressed(fh, digest=digest_array(members), **members)  # type: ignore[arg-type]
+    return path
+
+
+def read_localizer(
+    path: Path, symmetry_from_meta: Any
+) -> tuple[dict[str, NDArray[Any]], LocalizerSettings, dict[str, Any], Any]:
+    """The checked arrays, settings, meta and symmetry group of a model file.
+
+    Raises
+    ------
+    SimpleHandsError
+        For a file that is not an intact model of :data:`FORMAT_VERSION`, or whose
+        settings or meta are not valid.
+    """
+    arrays, doc = read_model_file(path)
+    if doc.get("format_version") != FORMAT_VERSION:
+        raise SimpleHandsError(
+            f"model={str(path)!r} has format {doc.get('format_version')!r}, expected "
+            f"{FORMAT_VERSION} (refit it with 'localize fit')"
+        )
+    meta = doc["meta"]
+    try:
+        settings = LocalizerSettings(**doc["settings"])
+        symmetry = symmetry_from_meta(meta)
+    except (TypeError, KeyError, ValueError) as exc:
+        raise SimpleHandsError(
+            f"model={str(path)!r} is not a valid simplehands model: bad settings or meta "
+            f"({_first_line(exc)})"
+        ) from None
+    return arrays, settings, meta, symmetry
 
 
 def read_model_file(path: Path) -> tuple[dict[str, NDArray[Any]], dict[str, Any]]:

@@ -1,7 +1,7 @@
 """The quasi-static detector: "let the gripper and object(s) settle" (Sec. 1.1).
 
 Frictionless objects never come to rest (a sphere squeezed out of the hand slides on a
-frictionless floor for ever, and MuJoCo's sleeping never starts), so settling is judged on the hand and on what
+frictionless floor for ever, measured), so settling is judged on the hand and on what
 it touches: every finger and actuator speed, the wrist speed, and the speed of every
 object in contact with the hand must stay under their thresholds for a dwell time.
 

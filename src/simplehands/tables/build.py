@@ -114,50 +114,10 @@ def build_table(
     out.mkdir(parents=True, exist_ok=True)
     todo = [c for c in range(spec.n_chunks) if c not in state.complete]
     bar = Progress(sum(len(spec.chunk_range(c)) for c in todo), "grasps", enabled=progress)
-    statuses: Counter[str] = Counter()
-    held: Counter[int] = Counter()
+    tally = _Tally(spec, bar)
     t0 = time.perf_counter()
-
-    # Grasps of each chunk the bar has counted (per-sample events), so a chunk's
-    # summary adds only the rest; a rerun chunk (killed worker) is not counted twice.
-    counted: Counter[int] = Counter()
-    lock = threading.Lock()
-    finished: set[int] = set()
-
-    def on_sample(chunk: int) -> None:
-        with lock:
-            if chunk in finished or counted[chunk] >= len(spec.chunk_range(chunk)):
-                return
-            counted[chunk] += 1
-        bar.update(1)
-
-    def account(summary: dict[str, Any]) -> None:
-        statuses.update(summary["status_counts"])
-        held.update({int(k): v for k, v in summary["held_counts"].items()})
-        with lock:
-            finished.add(summary["chunk"])
-            rest = summary["rows"] - counted[summary["chunk"]]
-        bar.update(max(rest, 0))
-
     try:
-        spec_dict, where = spec.to_dict(), str(out.resolve())
-        kind = choose_executor(len(todo), workers, scheduler)
-        if kind == "inline":
-            # In this process the bar moves grasp by grasp through ``on_sample``.
-            for chunk in todo:
-                account(run_chunk(spec_dict, chunk, where, on_sample=lambda c=chunk: on_sample(c)))
-        else:
-            map_jobs(
-                run_chunk,
-                [(spec_dict, chunk, where) for chunk in todo],
-                account,
-                workers=workers,
-                scheduler=scheduler,
-                executor=kind,
-                keys=[f"chunk-{spec.digest}-{chunk}" for chunk in todo],
-                # Workers (pool or Dask) post one event per finished grasp (PROGRESS_TOPIC).
-                events=(PROGRESS_TOPIC, lambda event: on_sample(int(event[1]["chunk"]))),
-            )
+        _run_chunks(spec, out, todo, tally, workers=workers, scheduler=scheduler)
     finally:
         bar.close()
         _remove_empty(staging_dir(out))
@@ -166,9 +126,76 @@ def build_table(
         samples=spec.samples,
         chunks_built=len(todo),
         chunks_kept=len(state.complete),
-        status_counts=dict(statuses),
-        held_counts=dict(held),
+        status_counts=dict(tally.statuses),
+        held_counts=dict(tally.held),
         seconds=time.perf_counter() - t0,
+    )
+
+
+class _Tally:
+    """Statuses and held counts of the chunks built, and the progress bar's grasps.
+
+    Grasps of each chunk the bar has counted (per-sample events) are remembered, so a
+    chunk's summary adds only the rest; a rerun chunk (killed worker) is not counted
+    twice. Events and summaries may arrive on different threads, hence the lock.
+    """
+
+    def __init__(self, spec: TableSpec, bar: Progress) -> None:
+        self.spec, self.bar = spec, bar
+        self.statuses: Counter[str] = Counter()
+        self.held: Counter[int] = Counter()
+        self.counted: Counter[int] = Counter()
+        self.finished: set[int] = set()
+        self.lock = threading.Lock()
+
+    def on_sample(self, chunk: int) -> None:
+        """One grasp of ``chunk`` finished."""
+        with self.lock:
+            if chunk in self.finished or self.counted[chunk] >= len(self.spec.chunk_range(chunk)):
+                return
+            self.counted[chunk] += 1
+        self.bar.update(1)
+
+    def account(self, summary: dict[str, Any]) -> None:
+        """A chunk finished, with the summary ``run_chunk`` returns."""
+        self.statuses.update(summary["status_counts"])
+        self.held.update({int(k): v for k, v in summary["held_counts"].items()})
+        with self.lock:
+            self.finished.add(summary["chunk"])
+            rest = summary["rows"] - self.counted[summary["chunk"]]
+        self.bar.update(max(rest, 0))
+
+
+def _run_chunks(
+    spec: TableSpec,
+    out: Path,
+    todo: list[int],
+    tally: _Tally,
+    *,
+    workers: int | None,
+    scheduler: str | None,
+) -> None:
+    """Build the chunks ``todo`` inline, on a local pool, or on a Dask scheduler."""
+    spec_dict, where = spec.to_dict(), str(out.resolve())
+    kind = choose_executor(len(todo), workers, scheduler)
+    if kind == "inline":
+        # In this process the bar moves grasp by grasp through ``on_sample``.
+        for chunk in todo:
+            summary = run_chunk(
+                spec_dict, chunk, where, on_sample=functools.partial(tally.on_sample, chunk)
+            )
+            tally.account(summary)
+        return
+    map_jobs(
+        run_chunk,
+        [(spec_dict, chunk, where) for chunk in todo],
+        tally.account,
+        workers=workers,
+        scheduler=scheduler,
+        executor=kind,
+        keys=[f"chunk-{spec.digest}-{chunk}" for chunk in todo],
+        # Workers (pool or Dask) post one event per finished grasp (PROGRESS_TOPIC).
+        events=(PROGRESS_TOPIC, lambda event: tally.on_sample(int(event[1]["chunk"]))),
     )
 
 

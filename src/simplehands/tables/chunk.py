@@ -112,7 +112,11 @@ def _reporter(chunk: int) -> Callable[[], None] | None:
 
     if not in_worker():
         return None
-    return lambda: post_event(PROGRESS_TOPIC, {"chunk": chunk}) and None
+
+    def report() -> None:
+        post_event(PROGRESS_TOPIC, {"chunk": chunk})
+
+    return report
 
 
 def run_chunk(

@@ -224,7 +224,7 @@ class TableSpec:
                 kwargs["sampler"] = SamplerSpec(**sampler)
             else:
                 raise ParameterError("sampler", sampler, "a table of sampler settings")
-        types = {
+        types: dict[str, type | tuple[type, ...]] = {
             "objects": str,
             "scene": str,
             "generator": str,

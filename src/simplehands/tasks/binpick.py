@@ -397,7 +397,7 @@ def run_bin(
                 x = att.features_with_load()
             else:
                 x = att.features if model.n_features == att.features.size else att.encoders
-            pred = model.predict(x[None, :])
+            pred = model.localize(x[None, :])
             p = pred.row(0)
             true_class = -1
             held_pose = None

@@ -25,6 +25,7 @@ from scipy.optimize import minimize
 
 from simplehands.geometry.rotations import quat_from_axis_angle, quat_multiply
 from simplehands.hands.simple_hand import SimpleHandSpec
+from simplehands.sim.kinematic import KinematicHand
 from simplehands.tables.energy import spring_equilibrium
 from simplehands.tables.generators import kinematic
 from simplehands.tables.generators.common import base_row, hand_of, initial_pose, objects_of
@@ -69,7 +70,7 @@ def planar_pose(base: NDArray[np.float64], q: NDArray[np.float64]) -> NDArray[np
 
 def spring_energy(
     hand: SimpleHandSpec,
-    kh: kinematic.KinematicHand,
+    kh: KinematicHand,
     pose: NDArray[np.float64],
     guess: NDArray[np.float64] | None = None,
 ) -> tuple[float, NDArray[np.float64]]:
@@ -83,7 +84,7 @@ def spring_energy(
 
 def refine(
     hand: SimpleHandSpec,
-    kh: kinematic.KinematicHand,
+    kh: KinematicHand,
     start: NDArray[np.float64],
     *,
     rng: np.random.Generator,
@@ -184,7 +185,8 @@ def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict
     kh = kinematic.kinematic_hand(hand, objects)
     before = kinematic.grasp_row(spec, hand, start, rng=rng)
     refined = refine(hand, kh, start, rng=rng)
-    row = base_row(spec, hand) | {"init_pose": [float(v) for v in start], "grasp_xy_yaw": [0.0] * 3}
+    row: dict[str, Any] = base_row(spec, hand)
+    row |= {"init_pose": [float(v) for v in start], "grasp_xy_yaw": [0.0] * 3}
     row |= kinematic.grasp_row(spec, hand, refined.pose, rng=rng)
     row["encoders_before"] = before["encoders"]
     if not refined.stable:
