@@ -59,3 +59,34 @@ def test_predict_is_the_count_and_score_its_accuracy(tmp_path: Path) -> None:
     again = Localizer.load(model.save(tmp_path / "m.npz"), lambda meta: BOX.symmetry)
     assert again.get_params(deep=False).keys() == model.get_params(deep=False).keys()
     np.testing.assert_array_equal(again.predict(enc_t), count)
+
+
+DATA = Path(__file__).parent / "data"
+#: The same arrays through the same arithmetic; a last-ulp difference across CPUs in
+#: the pose means' eigensolver is all that may differ.
+SAME_TOL = 1e-12
+
+
+def _assert_same(pred: Any, expected: Any) -> None:
+    for name in ("count", "pose_class", "accept", "ambiguous"):
+        np.testing.assert_array_equal(getattr(pred, name), expected[name], err_msg=name)
+    for name in ("confidence", "count_confidence", "pose"):
+        np.testing.assert_allclose(getattr(pred, name), expected[name], atol=SAME_TOL)
+
+
+def test_a_format_2_model_saved_before_the_estimator_loads_and_predicts_the_same() -> None:
+    """format2_model.npz was saved by the Localizer of commit 2a11679 (settings object,
+    positional fit), with its predictions on 40 queries (format2_expected.npz)."""
+    expected = np.load(DATA / "format2_expected.npz")
+    model = Localizer.load(DATA / "format2_model.npz", lambda meta: BOX.symmetry)
+    assert model.n_neighbors == 9 and model.use_actuator is False and model.n_classes == 3
+    _assert_same(model.localize(expected["queries"]), expected)
+
+
+def test_fitting_as_an_estimator_gives_the_old_model() -> None:
+    """The same table and hyperparameters as the saved model: the same predictions."""
+    rng = np.random.default_rng(7)
+    enc, held, final, _ = synthetic_table(300, rng=rng)
+    expected = np.load(DATA / "format2_expected.npz")
+    model = Localizer(use_actuator=False, n_neighbors=9, symmetry=BOX.symmetry)
+    _assert_same(model.fit(enc, held, final).localize(expected["queries"]), expected)
