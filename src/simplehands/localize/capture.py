@@ -25,6 +25,7 @@ from sklearn.neighbors import KNeighborsClassifier
 
 from simplehands.errors import ParameterError, SimpleHandsError
 from simplehands.localize.features import check_columns
+from simplehands.tables.enums import Status
 
 #: Neighbours that vote (a 4800-grasp table holds about 1000 failed closes; 15 gives a
 #: probability in steps of 1/15, fine enough for a threshold near 0.5).
@@ -115,7 +116,7 @@ class CapturePredictor:
         keep = [
             i
             for i, r in enumerate(rows)
-            if status[i] != "diverged"
+            if status[i] != Status.DIVERGED
             and (preparation is None or prep[i] == preparation)
             and r
             and np.all(np.isfinite(r))

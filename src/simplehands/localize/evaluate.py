@@ -20,6 +20,7 @@ from simplehands.localize.features import check_columns, perturb, table_features
 from simplehands.localize.localizer import Localizer, assign_classes
 from simplehands.localize.poses import within_tolerance
 from simplehands.localize.settings import Localization
+from simplehands.tables.enums import Status
 
 #: Thresholds of the accuracy-against-coverage curve.
 CURVE_THRESHOLDS = tuple(float(t) for t in np.round(np.linspace(0.0, 0.99, 34), 3))
@@ -49,7 +50,7 @@ def evaluate(
     """
     check_columns(table)
     # Diverged rows have no readings; a settle timeout still leaves encoders to read.
-    ok = np.asarray(table.column("status").to_pylist()) != "diverged"
+    ok = np.asarray(table.column("status").to_pylist()) != Status.DIVERGED
     table = table.filter(pa.array(ok))
     X = table_features(
         table, use_actuator=model.settings.use_actuator, use_load=model.settings.use_load

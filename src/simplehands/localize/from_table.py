@@ -12,6 +12,7 @@ from simplehands.errors import SimpleHandsError
 from simplehands.geometry.catalog import parse_object_counts
 from simplehands.localize.features import check_columns, table_features, table_poses
 from simplehands.localize.localizer import Localizer, LocalizerSettings
+from simplehands.tables.enums import Status
 from simplehands.tables.spec import TableSpec
 
 
@@ -45,7 +46,7 @@ def fit_table(
 
         settings = replace(settings, use_actuator=False)
     # Diverged rows have no readings; a settle timeout still leaves encoders to read.
-    ok = np.asarray(table.column("status").to_pylist()) != "diverged"
+    ok = np.asarray(table.column("status").to_pylist()) != Status.DIVERGED
     table = table.filter(pa.array(ok))
     if table.num_rows == 0:
         raise SimpleHandsError("table has no rows that did not diverge to fit on")

@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 from simplehands.localize.classes import find_pose_classes
 from simplehands.localize.features import table_features, table_poses
 from simplehands.localize.from_table import object_symmetry
+from simplehands.tables.enums import Status
 from simplehands.tables.spec import TableSpec
 
 #: Label of a grasp that did not hold exactly one object (``unclassified`` is -1).
@@ -75,7 +76,7 @@ def table_classes(table: pa.Table, spec: TableSpec, *, skip_diverged: bool = Fal
     """
     single = np.asarray(table.column("n_held").to_pylist()) == 1
     if skip_diverged:
-        single &= np.asarray(table.column("status").to_pylist()) != "diverged"
+        single &= np.asarray(table.column("status").to_pylist()) != Status.DIVERGED
     labels = np.full(table.num_rows, NOT_ONE_OBJECT, dtype=np.int64)
     enc = table_features(table, use_actuator=False)
     if not np.any(single):

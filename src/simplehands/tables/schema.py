@@ -11,6 +11,8 @@ from typing import Any
 
 import pyarrow as pa
 
+from simplehands.tables.enums import Status
+
 SCHEMA_VERSION = 3  # 2: preparation, closed_encoders; 3: record
 
 #: Key of the JSON document (spec, versions) in the schema metadata.
@@ -78,7 +80,8 @@ COLUMNS: tuple[tuple[str, pa.DataType, str, str], ...] = (
 #: Columns whose values depend on the machine, not the spec.
 NONDETERMINISTIC = ("wall_time",)
 
-STATUSES = ("ok", "diverged", "timeout")
+#: The values of the ``status`` column.
+STATUSES = tuple(s.value for s in Status)
 
 
 def table_schema(metadata: dict[bytes, bytes] | None = None) -> pa.Schema:

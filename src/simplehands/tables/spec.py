@@ -11,28 +11,20 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import tomllib
 from dataclasses import asdict, dataclass, field, fields, replace
+from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
-from simplehands.errors import ParameterError, SimpleHandsError
+from simplehands.errors import ParameterError, Rule, SimpleHandsError, check_fields, checked
+from simplehands.tables.enums import Generator, Preparation, Sampler, Scene
 
-GENERATORS = (
-    "dynamic",
-    "kinematic",
-    "refine",
-    "bin_attempt",
-    "barrett-dynamic",
-    "barrett-kinematic",
-    "barrett-refine",
-    "measured",
-)
+GENERATORS = tuple(g.value for g in Generator)
 #: Bin preparations before a blind grasp (``bin_attempt`` tables, Sec. 1.1).
-PREPARATIONS = ("none", "shake", "sweep", "shake+sweep")
-SCENES = ("table", "palm", "bin")
-SAMPLERS = ("resting", "uniform", "disk")
+PREPARATIONS = tuple(p.value for p in Preparation)
+SCENES = tuple(s.value for s in Scene)
+SAMPLERS = tuple(s.value for s in Sampler)
 
 
 @dataclass(frozen=True, slots=True)
@@ -51,17 +43,13 @@ class SamplerSpec:
         Draw a random yaw about the vertical.
     """
 
-    kind: str = "resting"
-    position_radius: float = 0.01
+    kind: str = checked(Rule("choice", choices=SAMPLERS), Sampler.RESTING.value)
+    position_radius: float = checked(Rule("number", 0.0, allowed="a finite length >= 0 (m)"), 0.01)
     yaw: bool = True
 
     def __post_init__(self) -> None:
-        if self.kind not in SAMPLERS:
-            raise ParameterError("sampler.kind", self.kind, f"one of {', '.join(SAMPLERS)}")
-        if not (math.isfinite(self.position_radius) and self.position_radius >= 0):
-            raise ParameterError(
-                "sampler.position_radius", self.position_radius, "a finite length >= 0 (m)"
-            )
+        check_fields(self, "sampler.")
+        object.__setattr__(self, "kind", Sampler(self.kind))
 
 
 @dataclass(frozen=True, slots=True)
@@ -112,24 +100,22 @@ class TableSpec:
     """
 
     objects: str = "sphere"
-    scene: str = "palm"
-    generator: str = "dynamic"
-    samples: int = 1000
-    seed: int = 0
-    chunk_size: int = 50
+    scene: str = checked(Rule("choice", choices=SCENES), Scene.PALM.value)
+    generator: str = Generator.DYNAMIC.value
+    samples: int = checked(Rule("int", 1), 1000)
+    seed: int = checked(Rule("int", 0), 0)
+    chunk_size: int = checked(Rule("int", 1, 100_000), 50)
     hand: dict[str, Any] = field(default_factory=dict)
     sampler: SamplerSpec = field(default_factory=SamplerSpec)
-    friction: float = 0.0
+    friction: float = checked(Rule("number", 0.0, 10.0, high_open=True), 0.0)
     object_overrides: dict[str, Any] = field(default_factory=dict)
     episode: dict[str, Any] = field(default_factory=dict)
     preparations: tuple[str, ...] = ()
-    grasps_per_bin: int = 1
+    grasps_per_bin: int = checked(Rule("int", 1, 10_000), 1)
 
     def __post_init__(self) -> None:
-        if self.scene not in SCENES:
-            raise ParameterError("scene", self.scene, f"one of {', '.join(SCENES)}")
+        check_fields(self)
         _check_preparations(self.generator, self.scene, self.preparations)
-        object.__setattr__(self, "preparations", tuple(self.preparations))
         if self.generator not in GENERATORS and not _is_custom(self.generator):
             raise ParameterError(
                 "generator",
@@ -137,10 +123,11 @@ class TableSpec:
                 f"one of {', '.join(GENERATORS)}, or a custom generator registered by an "
                 f"installed package under the entry-point group {GENERATOR_GROUP!r}",
             )
-        _check_int("samples", self.samples, 1)
-        _check_int("seed", self.seed, 0)
-        _check_int("chunk_size", self.chunk_size, 1, 100_000)
-        _check_int("grasps_per_bin", self.grasps_per_bin, 1, 10_000)
+        # Parsed once here: the names as enums (each equal to its string).
+        object.__setattr__(self, "scene", Scene(self.scene))
+        object.__setattr__(self, "preparations", tuple(map(Preparation, self.preparations)))
+        if self.generator in GENERATORS:
+            object.__setattr__(self, "generator", Generator(self.generator))
         spot_varying = self.generator == "bin_attempt" or self.generator not in GENERATORS
         if self.grasps_per_bin > 1 and (self.scene != "bin" or not spot_varying):
             raise ParameterError(
@@ -149,8 +136,6 @@ class TableSpec:
                 "1, or more for a bin generator that varies the grasp spot "
                 "(the bin-picking tables)",
             )
-        if not (isinstance(self.friction, int | float) and 0.0 <= self.friction < 10.0):
-            raise ParameterError("friction", self.friction, "a number in [0, 10)")
         if not isinstance(self.objects, str) or not self.objects:
             raise ParameterError("objects", self.objects, "object counts like 'cylinder:10'")
         if self.generator.startswith("barrett-") and self.scene != "table":
@@ -176,7 +161,7 @@ class TableSpec:
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON/TOML-able dict; :meth:`from_dict` inverts it."""
-        d = asdict(self)
+        d: dict[str, Any] = _plain(asdict(self))
         if not d["preparations"]:
             del d["preparations"]
         else:
@@ -298,12 +283,15 @@ def _check_preparations(generator: str, scene: str, preparations: Any) -> None:
             raise ParameterError("preparations", p, f"one of {', '.join(PREPARATIONS)}")
 
 
-def _check_int(name: str, value: Any, low: int, high: int | None = None) -> None:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise ParameterError(name, value, "an integer")
-    if value < low or (high is not None and value > high):
-        allowed = f"an integer >= {low}" if high is None else f"an integer in [{low}, {high}]"
-        raise ParameterError(name, value, allowed)
+def _plain(value: Any) -> Any:
+    """``value`` with every enum member replaced by its plain ``str`` (for digests)."""
+    if isinstance(value, StrEnum):
+        return value.value
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return type(value)(_plain(v) for v in value)
+    return value
 
 
 def _type_name(typ: type | tuple[type, ...]) -> str:
