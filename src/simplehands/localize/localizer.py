@@ -50,7 +50,7 @@ from simplehands.localize.settings import (
     LocalizerSettings,
 )
 from simplehands.localize.trees import Trees, build_trees, raw_predict
-from simplehands.localize.truth import TRUTH_RADIUS, nearest_class, out_of_fold
+from simplehands.localize.truth import TRUTH_RADIUS, assign_classes, out_of_fold
 
 __all__ = [
     "COUNT_CLASSES",
@@ -72,14 +72,36 @@ class Localizer(BaseEstimator):  # type: ignore[misc]
 
     Parameters
     ----------
-    n_neighbors, threshold, ambiguity_share, use_actuator, use_load, position_tol,
-    angle_tol, min_class_size, calibration_folds, seed
-        The hyperparameters, as in :class:`LocalizerSettings` (checked by ``fit``).
+    n_neighbors : int
+        Neighbours that vote, for the count and for the pose class.
+    threshold : float
+        Accept a prediction when its calibrated confidence is at least this.
+    ambiguity_share : float
+        Flag a prediction ambiguous when a second class holds this share of the votes.
+    use_actuator : bool
+        The actuator coordinate is a feature (after the encoders).
+    use_load : bool
+        The wrist load (N) is the last feature, scaled by the table's single-object load.
+    position_tol : float
+        Pose-class clustering tolerance in position, m.
+    angle_tol : float
+        Pose-class clustering tolerance in angle, rad.
+    min_class_size : int
+        Smallest pose class (DBSCAN ``min_samples``).
+    calibration_folds : int
+        Folds of the out-of-fold predictions that calibrate the confidence.
+    seed : int
+        Seed of the fold assignment.
     symmetry : SymmetryGroup or None
         The object's symmetry (poses are compared and averaged modulo it); ``None``:
         an asymmetric object.
     meta : dict or None
         What the model was fitted on (hand digest, object, table spec); saved with it.
+
+    Notes
+    -----
+    The hyperparameters are those of :class:`LocalizerSettings`, which ``fit``
+    validates (``__init__`` only stores them, as scikit-learn requires).
 
     Attributes
     ----------
@@ -370,24 +392,3 @@ class Localizer(BaseEstimator):  # type: ignore[misc]
 
 def _settings_dict(settings: LocalizerSettings) -> dict[str, Any]:
     return {name: getattr(settings, name) for name in SETTINGS_FIELDS}
-
-
-def assign_classes(
-    model: Localizer, poses: ArrayLike, *, radius: float = TRUTH_RADIUS
-) -> NDArray[np.int64]:
-    """True pose class of poses (n, 7) by the nearest training pose (modulo symmetry).
-
-    A pose farther than ``radius`` tolerance units (see :mod:`classes`) from every
-    classified training pose is "not a recognized pose" (-1); NaN rows give -1.
-    """
-    single = model.single
-    known = single[model.pose_classes_[single] >= 0]
-    return nearest_class(
-        model.poses_[known],
-        model.pose_classes_[known],
-        np.asarray(poses, dtype=np.float64).reshape(-1, 7),
-        model.group,
-        float(model.position_tol),
-        float(model.angle_tol),
-        radius,
-    )

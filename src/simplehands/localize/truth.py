@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from simplehands.geometry.symmetry import SymmetryGroup
 from simplehands.localize.poses import mean_class_poses, within_tolerance
@@ -125,3 +125,25 @@ def out_of_fold(
             )
         ok_a[test] = right
     return raw_c, ok_c, raw_a, ok_a
+
+
+def assign_classes(
+    model: Any, poses: ArrayLike, *, radius: float = TRUTH_RADIUS
+) -> NDArray[np.int64]:
+    """True pose class of poses (n, 7) by the nearest training pose (modulo symmetry).
+
+    A pose farther than ``radius`` tolerance units (see :mod:`classes`) from every
+    classified training pose is "not a recognized pose" (-1); NaN rows give -1.
+    ``model`` is a fitted :class:`~simplehands.localize.Localizer`.
+    """
+    single = model.single
+    known = single[model.pose_classes_[single] >= 0]
+    return nearest_class(
+        model.poses_[known],
+        model.pose_classes_[known],
+        np.asarray(poses, dtype=np.float64).reshape(-1, 7),
+        model.group,
+        float(model.position_tol),
+        float(model.angle_tol),
+        radius,
+    )
