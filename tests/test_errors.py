@@ -3,15 +3,19 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import pytest
 
 from simplehands._atomic import atomic_path, write_text_atomic
 from simplehands.errors import (
     ParameterError,
+    Rule,
+    check_fields,
     check_int_range,
     check_positive,
     check_range,
+    checked,
 )
 
 
@@ -43,3 +47,40 @@ def test_atomic_write_leaves_nothing_on_failure(tmp_path) -> None:  # type: igno
         raise RuntimeError("crash")
     assert target.read_text() == "first"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out.txt"]
+
+
+@dataclass(frozen=True)
+class _Spec:
+    count: int = checked(Rule("int", 1, 9), 1)
+    share: float = checked(Rule("number", 0.0, 1.0, high_open=True), 0.5)
+    gap: float = checked(Rule("number", 0.0, low_open=True), 1.0)
+    kind: str = checked(Rule("choice", choices=("a", "b")), "a")
+    free: float = 0.0  # no rule: never checked
+
+    def __post_init__(self) -> None:
+        check_fields(self, "spec.")
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"count": 0}, "spec.count=0 is invalid: expected an integer in [1, 9]"),
+        ({"count": True}, "spec.count=True is invalid: expected an integer in [1, 9]"),
+        ({"count": 2.0}, "spec.count=2.0 is invalid: expected an integer in [1, 9]"),
+        ({"share": 1.0}, "spec.share=1.0 is invalid: expected a number in [0, 1)"),
+        ({"share": math.nan}, "spec.share=nan is invalid: expected a number in [0, 1)"),
+        ({"gap": 0.0}, "spec.gap=0.0 is invalid: expected a finite number > 0"),
+        ({"gap": math.inf}, "spec.gap=inf is invalid: expected a finite number > 0"),
+        ({"kind": "c"}, "spec.kind='c' is invalid: expected one of a, b"),
+    ],
+)
+def test_field_rules_name_the_field_value_and_bounds(
+    change: dict[str, object], message: str
+) -> None:
+    with pytest.raises(ParameterError) as err:
+        _Spec(**change)  # type: ignore[arg-type]
+    assert str(err.value) == message
+
+
+def test_values_inside_every_rule_pass() -> None:
+    assert _Spec(count=9, share=0.0, gap=1e-9, kind="b", free=math.nan).count == 9
