@@ -122,12 +122,12 @@ def full_localizer(rng: np.random.Generator) -> None:
     assert trees.class_clf is not None
     t_count_query = best(lambda: trees.count_clf._neighbors(Q))
     t_class_query = best(lambda: trees.class_clf._neighbors(Q))  # type: ignore[union-attr]
-    fit = model
     k = settings.n_neighbors
     t_brute = (
-        best(lambda: brute_force_localize(X, fit.counts_, fit.pose_classes_, Q[:200], k), 2) * 50
+        best(lambda: brute_force_localize(X, model.counts_, model.pose_classes_, Q[:200], k), 2)
+        * 50
     )
-    count_bf, class_bf = brute_force_localize(X, fit.counts_, fit.pose_classes_, Q[:200], k)
+    count_bf, class_bf = brute_force_localize(X, model.counts_, model.pose_classes_, Q[:200], k)
     pred = model.localize(Q[:200])
     agree = np.mean((pred.count == count_bf) & (pred.pose_class == class_bf))
     print(f"Localizer fit, 10^5 rows (classes, 5-fold calibration) {t_fit:7.2f} s (target < 10 s)")

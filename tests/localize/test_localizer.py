@@ -204,11 +204,10 @@ def test_calibration_scores_what_evaluation_scores() -> None:
     # The same encoder readings for all: the outliers are read as the core's class.
     X = 0.5 + 1e-4 * rng.normal(size=(n_core + 3, 3))
     model = Localizer.from_settings(s, sym).fit(X, np.ones(n_core + 3, dtype=np.int64), poses)
-    fit = model
-    assert np.all(fit.pose_classes_[n_core:] == -1)  # noise points of the clustering
+    assert np.all(model.pose_classes_[n_core:] == -1)  # noise points of the clustering
     assert assign_classes(model, poses[n_core:]).tolist() == [0, 0, -1]
     _, _, raw_a, ok_a = out_of_fold(
-        X, fit.counts_, fit.pose_classes_, poses, fit._canonical, model.group, model.settings
+        X, model.counts_, model.pose_classes_, poses, model._canonical, model.group, model.settings
     )
     assert np.all(raw_a > 0)  # every row is read as one object of the core class
     assert ok_a.tolist() == [True] * (n_core + 2) + [False]

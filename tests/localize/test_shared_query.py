@@ -25,8 +25,7 @@ POSE_TOL = 1e-10
 
 def brute_force(model: Localizer, Q: np.ndarray) -> dict[str, np.ndarray]:
     """The localizer's raw votes from a full scan of the table (no KD-tree)."""
-    fit = model
-    X, counts, classes = fit.features_, fit.counts_, fit.pose_classes_
+    X, counts, classes = model.features_, model.counts_, model.pose_classes_
     k = model.settings.n_neighbors
     d = np.linalg.norm(Q[:, None, :] - X[None, :, :], axis=2)
     nearest = np.argsort(d, axis=1)[:, : min(k, X.shape[0])]
@@ -49,7 +48,7 @@ def brute_force(model: Localizer, Q: np.ndarray) -> dict[str, np.ndarray]:
     pose = np.full((Q.shape[0], 7), np.nan)
     for i in np.nonzero(pose_class >= 0)[0]:
         members = near_single[i][classes[near_single[i]] == pose_class[i]]
-        pose[i] = mean_pose(fit.poses_[members], model.symmetry)
+        pose[i] = mean_pose(model.poses_[members], model.symmetry)
     return {
         "count": count,
         "count_share": p[rows, count],
