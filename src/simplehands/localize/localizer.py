@@ -81,7 +81,12 @@ class Localizer(BaseEstimator):  # type: ignore[misc]
     use_actuator : bool
         The actuator coordinate is a feature (after the encoders).
     use_load : bool
-        The wrist load (N) is the last feature, scaled by the table's single-object load.
+        Use the wrist's vertical load after the withdraw (a wrist force sensor: the
+        weight held) as a last feature, in units of the median load of the table's
+        single-object grasps, so that one part weighs about 1 and two about 2: the
+        count then separates grasps the encoders cannot (a second part stacked inside
+        the hand touches no finger). Off by default: the paper's hand has encoders
+        only, and kinematic or refined tables have no load.
     position_tol : float
         Pose-class clustering tolerance in position, m.
     angle_tol : float

@@ -27,32 +27,11 @@ _TOLERANCE = Rule("number", 0.0, low_open=True)
 class LocalizerSettings:
     """Hyperparameters of a :class:`~simplehands.localize.Localizer`, validated.
 
-    Parameters
-    ----------
-    n_neighbors : int
-        Neighbours that vote, for the count and for the pose class.
-    threshold : float
-        Accept a prediction when its calibrated confidence is at least this.
-    ambiguity_share : float
-        Flag a prediction ambiguous when a second pose class holds at least this share
-        of the neighbours' votes.
-    use_actuator : bool
-        Use the actuator coordinate (which a real hand knows) as a feature too.
-    use_load : bool
-        Use the wrist's vertical load after the withdraw (a wrist force sensor: the
-        weight held) as a last feature, in units of the median load of the table's
-        single-object grasps, so that one part weighs about 1 and two about 2: the
-        count then separates grasps the encoders cannot (a second part stacked inside
-        the hand touches no finger). Off by default: the paper's hand has encoders
-        only, and kinematic or refined tables have no load.
-    position_tol, angle_tol : float
-        Pose-class clustering tolerances (m, rad).
-    min_class_size : int
-        Smallest pose class (DBSCAN ``min_samples``).
-    calibration_folds : int
-        Folds of the out-of-fold predictions that calibrate the confidence.
-    seed : int
-        Seed of the fold assignment.
+    The fields are the localizer's keyword hyperparameters, with the same names,
+    defaults and meaning (documented there); each bounded one carries its
+    :class:`~simplehands.errors.Rule`, checked on construction, so a bad value is one
+    :class:`~simplehands.errors.ParameterError` naming it. A model file stores them
+    as this dict.
     """
 
     n_neighbors: int = checked(Rule("int", 1), 15)
