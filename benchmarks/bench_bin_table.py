@@ -7,7 +7,7 @@ Run as a script; it writes one JSON object (``--out``)::
         --samples 200 --out base.json --label baseline
 
 For every strategy it makes ``--samples`` rows of the bin-picking training table
-(``simplehands.tasks.binpick_tables``, 10 cylinders, ``bin_hand()``, friction
+(``simplehands.tasks.binpick.tables``, 10 cylinders, ``bin_hand()``, friction
 ``BIN_FRICTION``) in this one process, exactly as a table build's chunk makes them,
 and records each row's CPU time (``time.process_time``: less sensitive than wall time
 to the other processes of a shared machine), MuJoCo steps, status and parts held.
@@ -38,7 +38,7 @@ from _provenance import provenance
 from simplehands.hands.simple_hand import bin_hand
 from simplehands.sim import BIN_FRICTION
 from simplehands.tables.chunk import resolve_generator, sample_rng
-from simplehands.tasks import binpick_tables
+from simplehands.tasks.binpick import tables as binpick_tables
 
 Z95 = 1.959963984540054
 

@@ -24,7 +24,7 @@ from _provenance import provenance
 from simplehands.hands.simple_hand import bin_hand
 from simplehands.sim import BIN_FRICTION
 from simplehands.tables.build import build_table
-from simplehands.tasks.binpick_tables import table_spec
+from simplehands.tasks.binpick.tables import table_spec
 
 
 def build_seconds(samples: int, workers: int) -> dict[str, Any]:

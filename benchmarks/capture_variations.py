@@ -40,7 +40,7 @@ from simplehands.sim.episode import close, held_objects, reach, withdraw
 from simplehands.sim.prep import shake_bin, sweep_bin
 from simplehands.sim.runner import Diverged
 from simplehands.sim.session import BinSession
-from simplehands.tasks.binpick_score import wilson_interval
+from simplehands.tasks.binpick.score import wilson_interval
 
 #: name -> overrides: ``hand`` (bin_hand fields), ``episode`` (bin_episode fields),
 #: ``shake`` / ``sweep`` (keyword arguments of sim.prep's functions), ``yaw`` (deg),

@@ -30,8 +30,8 @@ import numpy as np
 
 from capture_variations import fresh_bin, map_blocks  # this folder: the same bins
 from simplehands.localize.capture import CapturePredictor
-from simplehands.tasks.binpick_score import wilson_interval
-from simplehands.tasks.binpick_strategy import (
+from simplehands.tasks.binpick.score import wilson_interval
+from simplehands.tasks.binpick.strategy import (
     MAX_REGRASPS,
     REGRASP_THRESHOLD,
     heap_spot,

@@ -80,8 +80,8 @@ def test_the_package_keeps_every_contract(copy_of_src: Path) -> None:
         # A lazy (function-level) upward import: plots -> tasks.
         (
             "plots/table.py",
-            "\n\ndef _upward() -> None:\n    from simplehands.tasks import binpick_tables\n",
-            "simplehands.plots.table -> simplehands.tasks.binpick_tables",
+            "\n\ndef _upward() -> None:\n    from simplehands.tasks.binpick import tables\n",
+            "simplehands.plots.table -> simplehands.tasks.binpick.tables",
         ),
         # A top-level one: geometry -> cli.
         (

@@ -461,9 +461,9 @@ def test_a_full_disk_during_a_campaign_is_one_line_and_keeps_the_journal(
 ) -> None:
     import errno
 
-    import simplehands.tasks.binpick_journal as bj
-    import simplehands.tasks.binpick_report as br
-    from simplehands.tasks.binpick_journal import read_journal
+    import simplehands.tasks.binpick.journal as bj
+    import simplehands.tasks.binpick.report as br
+    from simplehands.tasks.binpick.journal import read_journal
 
     def full(*args: object, **kw: object) -> None:
         raise OSError(errno.ENOSPC, "No space left on device")
@@ -510,7 +510,7 @@ def test_a_second_campaign_into_one_report_folder_is_refused(
 
 
 def test_a_journal_line_cut_by_a_kill_is_dropped_before_appending(tmp_path: Path) -> None:
-    from simplehands.tasks.binpick_journal import Journal, read_journal
+    from simplehands.tasks.binpick.journal import Journal, read_journal
 
     campaign = {"spec": {"seed": 1}, "strategies": ["plain"]}
     j = Journal(tmp_path, campaign)
@@ -534,7 +534,7 @@ def test_a_journal_line_cut_by_a_kill_is_dropped_before_appending(tmp_path: Path
 def test_an_unfinished_journal_is_never_overwritten_without_resume(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from simplehands.tasks.binpick_journal import Journal
+    from simplehands.tasks.binpick.journal import Journal
 
     rep = tmp_path / "rep"
     j = Journal(rep, {"spec": {}, "strategies": ["plain"]})

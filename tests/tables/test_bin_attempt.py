@@ -1,7 +1,7 @@
 """The ``bin_attempt`` generator's preparation mix, as data in the spec (no simulation).
 
 The campaign's strategies plan training grasps with
-``tasks.binpick_strategy.table_plan``; the table layer draws them from the spec's
+``tasks.binpick.strategy.table_plan``; the table layer draws them from the spec's
 ``preparations``. Both must make the same draws from the same generator, or the bin
 tables a campaign learns from would change; the rows of whole tables were compared
 against the former generators when the generator moved (identical).
@@ -15,8 +15,8 @@ import pytest
 from simplehands.errors import ParameterError
 from simplehands.tables.generators.bin_attempt import draw_preparation, draw_spot
 from simplehands.tables.spec import PREPARATIONS, TableSpec
-from simplehands.tasks.binpick_strategy import STRATEGIES, preparation_name, table_plan
-from simplehands.tasks.binpick_tables import TABLE_PREPARATIONS, table_spec
+from simplehands.tasks.binpick.strategy import STRATEGIES, preparation_name, table_plan
+from simplehands.tasks.binpick.tables import TABLE_PREPARATIONS, table_spec
 
 LIMIT, HEAP_X = 0.05, -0.03
 

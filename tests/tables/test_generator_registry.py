@@ -34,7 +34,7 @@ def test_a_registered_generator_resolves_by_name_and_by_value() -> None:
     "name",
     [
         "os:system",  # importable, callable, never registered
-        "simplehands.tasks.binpick_tables:table_spec",
+        "simplehands.tasks.binpick.tables:table_spec",
         "random_generator:_unregistered",
         "nosuchgenerator",
     ],

@@ -15,7 +15,7 @@ from simplehands.tables.generators.bin_attempt import table_bin_seed
 from simplehands.tables.schema import NONDETERMINISTIC
 from simplehands.tables.spec import TableSpec
 from simplehands.tables.storage import load
-from simplehands.tasks.binpick_tables import table_spec
+from simplehands.tasks.binpick.tables import table_spec
 
 
 def _spec(chunk_size: int) -> TableSpec:

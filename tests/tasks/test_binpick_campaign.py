@@ -13,7 +13,7 @@ import pytest
 from simplehands.errors import ParameterError
 from simplehands.tasks import binpick as bp
 from simplehands.tasks.binpick import CampaignSpec, run_campaign, run_comparison
-from simplehands.tasks.binpick_score import decision_outcome
+from simplehands.tasks.binpick.score import decision_outcome
 
 #: A tiny bin table may hold no single-object grasp on some CPU (bins are chaotic): the
 #: localizer then warns and never accepts, which these structural tests allow.
@@ -216,7 +216,7 @@ def test_regrasp_that_never_gives_up_is_shake_and_sweep(
     """With a predictor that trusts every close, regrasp makes exactly the attempts of
     shake+sweep on the same bins; with one that trusts none, every attempt closes
     1 + MAX_REGRASPS times and the given-up closes cost simulated time."""
-    from simplehands.tasks.binpick_strategy import MAX_REGRASPS, REGRASP_THRESHOLD
+    from simplehands.tasks.binpick.strategy import MAX_REGRASPS, REGRASP_THRESHOLD
 
     sure = _Constant(REGRASP_THRESHOLD)  # P == threshold: lift
     monkeypatch.setattr(bp, "_capture", lambda path: sure)
@@ -245,6 +245,6 @@ def test_regrasp_learns_its_predictor_from_the_table(cache: Path) -> None:
     cp = bp._capture(res.table["path"])
     # Every row of regrasp's own table is a shake+sweep grasp with its close recorded.
     assert cp.n_samples == spec.table_samples
-    from simplehands.tasks.binpick_strategy import MAX_REGRASPS
+    from simplehands.tasks.binpick.strategy import MAX_REGRASPS
 
     assert all(1 <= r["closes"] <= 1 + MAX_REGRASPS for r in res.records)

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from simplehands.tasks.binpick_score import (
+from simplehands.tasks.binpick.score import (
     OUTCOMES,
     Z95,
     decision_outcome,

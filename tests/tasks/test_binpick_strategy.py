@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from simplehands.errors import ParameterError
-from simplehands.tasks.binpick_strategy import (
+from simplehands.tasks.binpick.strategy import (
     HEAP_CANDIDATES,
     MAX_REGRASPS,
     MEMORY,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-from simplehands.tasks.binpick_tables import code_digest, code_text
+from simplehands.tasks.binpick.tables import code_digest, code_text
 
 SOURCE = '''"""A module."""
 

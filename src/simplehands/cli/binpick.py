@@ -132,8 +132,8 @@ def binpick(as_json: bool, **kw: Any) -> None:
     from simplehands.errors import ParameterError
     from simplehands.tables.storage import exclusive_out_dir
     from simplehands.tasks.binpick import CampaignSpec
-    from simplehands.tasks.binpick_report import check_report_dir
-    from simplehands.tasks.binpick_strategy import check_strategy, parse_compare
+    from simplehands.tasks.binpick.report import check_report_dir
+    from simplehands.tasks.binpick.strategy import check_strategy, parse_compare
 
     # Validate everything before any work.
     strategies = (
@@ -195,7 +195,7 @@ def _campaign(
 
     from simplehands.errors import SimpleHandsError
     from simplehands.tasks.binpick import run_comparison
-    from simplehands.tasks.binpick_journal import Journal, stop_on_signals
+    from simplehands.tasks.binpick.journal import Journal, stop_on_signals
 
     journal = Journal(
         folder,
@@ -287,7 +287,7 @@ def _save(
 
     Returns the file written (``None`` when there was nothing to write).
     """
-    from simplehands.tasks.binpick_report import write_report, write_results
+    from simplehands.tasks.binpick.report import write_report, write_results
 
     if report:
         return write_report(results, folder, video=video and not interrupted)
@@ -297,7 +297,7 @@ def _save(
 
 
 def _summary(results: dict[str, Any], spec: Any, saved: Path | None, interrupted: bool) -> str:
-    from simplehands.tasks.binpick_report import format_table, results_table
+    from simplehands.tasks.binpick.report import format_table, results_table
 
     first = next(iter(results.values()))
     lines = [

@@ -75,8 +75,8 @@ def demo(
     result: dict[str, object] = {"section2": summary, "section2_seconds": time.perf_counter() - t0}
     if not no_binpick:
         from simplehands.tasks.binpick import CampaignSpec, run_comparison
-        from simplehands.tasks.binpick_report import format_table, results_table, write_report
-        from simplehands.tasks.binpick_strategy import STRATEGIES
+        from simplehands.tasks.binpick.report import format_table, results_table, write_report
+        from simplehands.tasks.binpick.strategy import STRATEGIES
 
         spec = CampaignSpec(
             hand=hand_name,

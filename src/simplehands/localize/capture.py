@@ -124,7 +124,7 @@ class CapturePredictor:
             raise SimpleHandsError(
                 "capture predictor: the table has no closed_encoders"
                 + (f" after preparation {preparation!r}" if preparation else "")
-                + " (bin tables built by simplehands.tasks.binpick_tables record them)"
+                + " (bin tables built by simplehands.tasks.binpick.tables record them)"
             )
         x = np.asarray([rows[i] for i in keep], dtype=np.float64)
         return cls.fit(x, n_held[keep] == 1, n_neighbors=n_neighbors)

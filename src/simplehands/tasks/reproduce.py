@@ -148,7 +148,7 @@ def reproduce_paper(
         success per attempt and its 95 % interval), ``seconds``, ``quick``.
     """
     from simplehands.tasks.binpick import CampaignSpec, run_comparison
-    from simplehands.tasks.binpick_report import write_report
+    from simplehands.tasks.binpick.report import write_report
     from simplehands.tasks.section2 import reproduce_all
 
     out = Path(out_dir)

@@ -10,7 +10,7 @@ the heap the sweep leaves. The episode is :func:`simplehands.sim.episode.bin_epi
 with the spec's ``episode`` settings over it.
 
 These are the grasps a bin-picking localizer learns from
-(:mod:`simplehands.tasks.binpick_tables` says which preparations each strategy's
+(:mod:`simplehands.tasks.binpick.tables` says which preparations each strategy's
 table holds); the mix is data in the spec, so the spec digest tells tables apart.
 """
 

@@ -30,13 +30,94 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
 from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
 
 #: Decision outcomes, and the status of an attempt without a decision.
 OUTCOMES = ("true_accept", "false_accept", "correct_reject", "false_reject", "diverged")
 
 #: Two-sided 95 % normal quantile.
 Z95 = 1.959963984540054
+
+
+@dataclass(frozen=True, slots=True)
+class Score:
+    """A decision scored against the truth.
+
+    Attributes
+    ----------
+    outcome : str
+        One of :data:`OUTCOMES` (not ``diverged``).
+    true_class : int
+        The held part's pose class (-1: not one part, or a pose no class covers).
+    held_pose : (7,) float or None
+        The held part's pose in the hand frame (m, wxyz), when one part is held.
+    pose_error : (float, float) or None
+        An accepted single part's pose error (m, rad), modulo symmetry.
+    """
+
+    outcome: str
+    true_class: int
+    held_pose: list[float] | None
+    pose_error: tuple[float, float] | None
+
+
+def score_attempt(model: Any, att: Any, accept: bool, predicted_class: int,
+                  pose: NDArray[np.float64]) -> Score:
+    """Score one decision (``accept``, ``predicted_class``, estimated ``pose``) on the
+    simulator's truth of attempt ``att``, in the pose classes of the fitted ``model``.
+
+    The right pose is what evaluation counts as one (``localize.within_tolerance``).
+    """
+    from simplehands.geometry.poses import pose_error
+    from simplehands.localize.localizer import assign_classes
+    from simplehands.localize.poses import within_tolerance
+
+    true_class = -1
+    held = None
+    if att.n_held == 1:
+        held = att.object_poses[int(np.argmax(att.held))]
+        true_class = int(assign_classes(model, held[None, :])[0])
+    err = None
+    pose_ok = False
+    if accept and held is not None and np.all(np.isfinite(pose)):
+        d, a = pose_error(pose, held, model.symmetry)
+        err = (float(d), float(a))
+        s = model.settings
+        pose_ok = bool(
+            within_tolerance(pose[None, :], held, model.symmetry, s.position_tol, s.angle_tol)[0]
+        )
+    outcome = decision_outcome(accept, att.n_held, true_class, predicted_class, pose_ok)
+    held_list = None if held is None else [float(v) for v in held]
+    return Score(outcome, true_class, held_list, err)
+
+
+def rescore(record: Mapping[str, Any], position_tol: float, angle_tol: float) -> str:
+    """The outcome of a saved attempt record, from its own fields (an offline re-score).
+
+    ``position_tol`` (m) and ``angle_tol`` (rad) are the campaign's pose-class
+    tolerances; a saved accept's pose error (mm, deg) is compared with them, as
+    :func:`score_attempt` compares the error when the record is made.
+    """
+    if record["outcome"] == "diverged":
+        return "diverged"
+    mm, deg = record.get("pose_error_mm"), record.get("pose_error_deg")
+    pose_ok = (
+        mm is not None
+        and deg is not None
+        and mm <= 1e3 * position_tol
+        and deg <= math.degrees(angle_tol)
+    )
+    return decision_outcome(
+        bool(record["accept"]),
+        int(record["n_held"]),
+        int(record["true_class"]),
+        int(record["pose_class"]),
+        pose_ok,
+    )
 
 
 def decision_outcome(

@@ -27,19 +27,14 @@ from pathlib import Path
 from typing import Any
 
 from simplehands.tables.spec import PREPARATIONS, TableSpec
-from simplehands.tasks.binpick_strategy import check_strategy
+from simplehands.tasks.binpick.strategy import REGISTRY, check_strategy
 
 #: The preparations a strategy's own table draws from before each training grasp
-#: (as :func:`~simplehands.tasks.binpick_strategy.table_plan` plans them), and those
-#: of the ``mixed`` table every strategy shares: the paper's four, evenly. Every
-#: ``adaptive`` or ``regrasp`` attempt is shaken and swept.
+#: (as :func:`~simplehands.tasks.binpick.strategy.table_plan` plans them: the
+#: strategy's own), and those of the ``mixed`` table every strategy shares: the
+#: paper's four, evenly. Every ``adaptive`` or ``regrasp`` attempt is shaken and swept.
 TABLE_PREPARATIONS: dict[str, tuple[str, ...]] = {
-    "plain": ("none",),
-    "shake": ("shake",),
-    "sweep": ("sweep",),
-    "shake+sweep": ("shake+sweep",),
-    "adaptive": ("shake+sweep",),
-    "regrasp": ("shake+sweep",),
+    **{str(name): (s.preparation,) for name, s in REGISTRY.items()},
     "mixed": PREPARATIONS,
 }
 
@@ -97,7 +92,7 @@ def code_digest() -> str:
         tables / "generators" / "common.py",
         tables / "chunk.py",
         tables / "schema.py",
-        root / "tasks" / "binpick_tables.py",
+        root / "tasks" / "binpick" / "tables.py",
     ]
     for p in files:
         h.update(p.name.encode())

@@ -21,8 +21,10 @@ import numpy as np
 
 from simplehands._atomic import write_text_atomic
 from simplehands.errors import SimpleHandsError
-from simplehands.tasks.binpick import CampaignResult, bin_jobs, run_bin
-from simplehands.tasks.binpick_score import wilson_interval
+from simplehands.tasks.binpick.campaign import CampaignResult
+from simplehands.tasks.binpick.jobs import bin_jobs
+from simplehands.tasks.binpick.loop import run_bin
+from simplehands.tasks.binpick.score import wilson_interval
 
 #: The files a report folder may hold: this module writes them, and nothing else.
 REPORT_FILES = ("report.html", "results.json", "trial.mp4", "journal.jsonl")

@@ -44,16 +44,25 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from enum import StrEnum
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from simplehands.errors import ParameterError
 
-#: The paper's strategies, then ours.
-PAPER_STRATEGIES = ("plain", "shake", "sweep", "shake+sweep")
-STRATEGIES = (*PAPER_STRATEGIES, "adaptive", "regrasp")
+
+class StrategyName(StrEnum):
+    """The strategies' names: the paper's four, then ours."""
+
+    PLAIN = "plain"
+    SHAKE = "shake"
+    SWEEP = "sweep"
+    SHAKE_SWEEP = "shake+sweep"
+    ADAPTIVE = "adaptive"
+    REGRASP = "regrasp"
+
 
 #: ``regrasp``: give a grasp up before the withdraw when the capture predictor's
 #: P(one part held) is below this, at most ``MAX_REGRASPS`` times per attempt.
@@ -68,6 +77,10 @@ MAX_REGRASPS = 3
 #: recent attempts it remembers.
 HEAP_CANDIDATES = 9
 MEMORY = 8
+
+#: The training tables a campaign's localizer can learn from: one shared table whose
+#: grasps mix the paper's four preparations, or the strategy's own.
+TABLE_KINDS = ("mixed", "strategy")
 
 
 @dataclass(frozen=True, slots=True)
@@ -102,6 +115,85 @@ class Plan:
     regrasps: int = 0  # at most this many grasps given up before the withdraw
 
 
+#: Where a strategy grasps: a random spot the open hand fits, a random spot along the
+#: heap a sweep leaves, or the heap spot farthest from the recent empty grasps.
+Spot = Literal["random", "heap", "adaptive"]
+
+
+@dataclass(frozen=True, slots=True)
+class Strategy:
+    """A bin-picking strategy: its preparation, where it grasps, and its table.
+
+    Attributes
+    ----------
+    name : StrategyName
+    shake, sweep : bool
+        The preparation before every grasp.
+    spot : {"random", "heap", "adaptive"}
+        Where it grasps (see :data:`Spot`).
+    regrasps : int
+        Grasps it may give up before the withdraw (``regrasp``: the capture predictor
+        decides, :func:`regrasp_rule`).
+    paper : bool
+        One of the paper's four (Sec. 1.1).
+    """
+
+    name: StrategyName
+    shake: bool
+    sweep: bool
+    spot: Spot
+    regrasps: int = 0
+    paper: bool = False
+
+    @property
+    def preparation(self) -> str:
+        """Its training grasps' ``preparation`` (a table's column)."""
+        return preparation_name(self.shake, self.sweep)
+
+    def plan(
+        self,
+        history: list[Observation],
+        limit: float,
+        *,
+        rng: np.random.Generator,
+        heap_x: float,
+    ) -> Plan:
+        """The next attempt given the earlier observations on this bin (only
+        ``adaptive`` reads them); ``limit`` (m): the hand fits in ``[-limit, limit]^2``."""
+        if self.spot == "random":
+            return Plan(self.shake, self.sweep, _random_spot(limit, rng))
+        if self.spot == "heap":
+            return Plan(self.shake, self.sweep, heap_spot(limit, heap_x, rng), self.regrasps)
+        return _adaptive(history, limit, heap_x, rng)
+
+    def table_plan(self, limit: float, *, rng: np.random.Generator, heap_x: float) -> Plan:
+        """One training grasp made as the strategy makes its grasps: the same
+        preparation, one close never given up (the outcome of every close is what the
+        capture predictor learns); adaptive's spots lie along the heap."""
+        if self.spot == "random":
+            return Plan(self.shake, self.sweep, _random_spot(limit, rng))
+        return Plan(self.shake, self.sweep, heap_spot(limit, heap_x, rng))
+
+
+_S = StrategyName
+#: Every strategy by name, the paper's four first.
+REGISTRY: dict[StrategyName, Strategy] = {
+    s.name: s
+    for s in (
+        Strategy(_S.PLAIN, False, False, "random", paper=True),
+        Strategy(_S.SHAKE, True, False, "random", paper=True),
+        Strategy(_S.SWEEP, False, True, "heap", paper=True),
+        Strategy(_S.SHAKE_SWEEP, True, True, "heap", paper=True),
+        Strategy(_S.ADAPTIVE, True, True, "adaptive"),
+        Strategy(_S.REGRASP, True, True, "heap", regrasps=MAX_REGRASPS),
+    )
+}
+
+#: The paper's strategies, then ours (plain strings, as specs and records hold them).
+PAPER_STRATEGIES: tuple[str, ...] = tuple(str(n) for n, s in REGISTRY.items() if s.paper)
+STRATEGIES: tuple[str, ...] = tuple(str(n) for n in REGISTRY)
+
+
 def preparation_name(shake: bool, sweep: bool) -> str:
     """``none``, ``shake``, ``sweep`` or ``shake+sweep`` (a table's ``preparation``)."""
     return "+".join(n for n, on in (("shake", shake), ("sweep", sweep)) if on) or "none"
@@ -111,7 +203,12 @@ def check_strategy(name: str) -> str:
     """Return ``name`` if it is a strategy, else raise naming the valid ones."""
     if name not in STRATEGIES:
         raise ParameterError("--strategy", name, f"one of {', '.join(STRATEGIES)}")
-    return name
+    return str(name)
+
+
+def get_strategy(name: str) -> Strategy:
+    """The registered :class:`Strategy` of ``name`` (validated)."""
+    return REGISTRY[StrategyName(check_strategy(name))]
 
 
 def parse_compare(text: str) -> tuple[str, ...]:
@@ -194,22 +291,13 @@ def plan_attempt(
     heap_x : float, m, optional
         Where the hand is left over the heap after a sweep (default ``-limit``).
     """
-    check_strategy(strategy)
     hx = -limit if heap_x is None else heap_x
-    if strategy == "plain":
-        return Plan(False, False, _random_spot(limit, rng))
-    if strategy == "shake":
-        return Plan(True, False, _random_spot(limit, rng))
-    if strategy == "sweep":
-        return Plan(False, True, heap_spot(limit, hx, rng))
-    if strategy == "shake+sweep":
-        return Plan(True, True, heap_spot(limit, hx, rng))
-    if strategy == "regrasp":
-        return Plan(True, True, heap_spot(limit, hx, rng), MAX_REGRASPS)
-    return _adaptive(history, limit, hx, rng)
+    return get_strategy(strategy).plan(history, limit, rng=rng, heap_x=hx)
 
 
-def _farthest(cands: np.ndarray, empty: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+def _farthest(
+    cands: NDArray[np.float64], empty: NDArray[np.float64], rng: np.random.Generator
+) -> NDArray[np.float64]:
     """A candidate (row) farthest from every empty spot; random among ties."""
     if empty.size == 0:
         return np.asarray(cands[rng.integers(len(cands))])
@@ -228,11 +316,6 @@ def _adaptive(
     return Plan(True, True, (float(x), float(y)))
 
 
-#: The training tables a campaign's localizer can learn from: one shared table whose
-#: grasps mix the paper's four preparations, or the strategy's own.
-TABLE_KINDS = ("mixed", "strategy")
-
-
 def table_plan(
     strategy: str, limit: float, *, rng: np.random.Generator, heap_x: float | None = None
 ) -> Plan:
@@ -246,11 +329,5 @@ def table_plan(
     hx = -limit if heap_x is None else heap_x
     if strategy == "mixed":
         kind = PAPER_STRATEGIES[int(rng.integers(len(PAPER_STRATEGIES)))]
-        return plan_attempt(kind, [], limit, rng=rng, heap_x=hx)
-    check_strategy(strategy)
-    if strategy not in ("adaptive", "regrasp"):
-        return plan_attempt(strategy, [], limit, rng=rng, heap_x=heap_x)
-    # Every adaptive or regrasp attempt is shaken and swept; its spots lie along the
-    # heap. A training grasp is one close, never given up: the outcome of every close
-    # is what the capture predictor learns.
-    return Plan(True, True, heap_spot(limit, hx, rng))
+        return get_strategy(kind).plan([], limit, rng=rng, heap_x=hx)
+    return get_strategy(strategy).table_plan(limit, rng=rng, heap_x=hx)
