@@ -120,23 +120,24 @@ def test_ctrl_c_prints_and_saves_the_results_so_far(
     cache: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """A KeyboardInterrupt in the middle of the trials (as Ctrl-C raises it)."""
-    import simplehands.tasks.binpick as bp
+    import simplehands.tasks.binpick.campaign as campaign
+    from simplehands.tasks.binpick import AttemptRecord, BinJob, Models
 
-    real = bp.run_bin
+    real = campaign.run_bin
 
-    def interrupted(job: bp._Bin, **kw: object) -> list[dict[str, object]]:
+    def interrupted(job: BinJob, models: Models, **kw: object) -> list[AttemptRecord]:
         sink = kw["on_record"]
         seen = []
 
-        def stop(rec: dict[str, object]) -> None:
+        def stop(rec: AttemptRecord) -> None:
             sink(rec)  # type: ignore[operator]
             seen.append(rec)
             if len(seen) == 2:
                 raise KeyboardInterrupt
 
-        return real(job, on_record=stop)
+        return real(job, models, on_record=stop)
 
-    monkeypatch.setattr(bp, "run_bin", interrupted)
+    monkeypatch.setattr(campaign, "run_bin", interrupted)
     monkeypatch.chdir(tmp_path)
     result = CliRunner().invoke(
         cli, ["binpick", *TINY, "--strategy", "plain", "--cache", str(cache)]

@@ -191,10 +191,10 @@ def test_a_campaign_can_leave_the_wrist_load_out(cache: Path) -> None:
     spec = replace(TINY, use_load=False)
     res = run_campaign(spec, cache=cache, workers=0, progress=False)
     assert res.summary["attempts"] >= spec.trials
-    model = bp._model(res.table["path"], spec)
+    model = bp.Models.of(spec, res.table["path"]).localizer
     hand = bp.campaign_hand(spec)
     assert not model.settings.use_load and model.n_features == hand.n_fingers + 1
-    with_load = bp._model(res.table["path"], TINY)
+    with_load = bp.Models.of(TINY, res.table["path"]).localizer
     assert with_load.settings.use_load and with_load.n_features == hand.n_fingers + 2
 
 
@@ -219,7 +219,7 @@ def test_regrasp_that_never_gives_up_is_shake_and_sweep(
     from simplehands.tasks.binpick.strategy import MAX_REGRASPS, REGRASP_THRESHOLD
 
     sure = _Constant(REGRASP_THRESHOLD)  # P == threshold: lift
-    monkeypatch.setattr(bp, "_capture", lambda path: sure)
+    monkeypatch.setattr(bp.Models, "capture", property(lambda self: sure))
     spec = replace(TINY, trials=2)
     res = run_comparison(spec, ("shake+sweep", "regrasp"), cache=cache, workers=0, progress=False)
     ss, rg = res["shake+sweep"].records, res["regrasp"].records
@@ -228,7 +228,7 @@ def test_regrasp_that_never_gives_up_is_shake_and_sweep(
     assert len(sure.readings) == len(rg) and all(e.shape == (5,) for e in sure.readings)
 
     doubt = _Constant(REGRASP_THRESHOLD - 1e-9)
-    monkeypatch.setattr(bp, "_capture", lambda path: doubt)
+    monkeypatch.setattr(bp.Models, "capture", property(lambda self: doubt))
     again = run_campaign(replace(spec, strategy="regrasp"), cache=cache, workers=0, progress=False)
     ok = [r for r in again.records if r["status"] != "diverged"]
     assert ok and all(r["closes"] == 1 + MAX_REGRASPS for r in ok)
@@ -242,7 +242,7 @@ def test_regrasp_that_never_gives_up_is_shake_and_sweep(
 def test_regrasp_learns_its_predictor_from_the_table(cache: Path) -> None:
     spec = replace(TINY, strategy="regrasp", table_kind="strategy", trials=2)
     res = run_campaign(spec, cache=cache, workers=0, progress=False)
-    cp = bp._capture(res.table["path"])
+    cp = bp.Models.of(spec, res.table["path"]).capture
     # Every row of regrasp's own table is a shake+sweep grasp with its close recorded.
     assert cp.n_samples == spec.table_samples
     from simplehands.tasks.binpick.strategy import MAX_REGRASPS

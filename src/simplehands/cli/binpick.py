@@ -114,9 +114,17 @@ JSON_KEYS = (
     "report_dir",
     type=click.Path(file_okay=False, path_type=Path),
     default=None,
-    help="Write report.html, results.json and trial.mp4 into this folder.",
+    help="Write report.html (results, every parameter, every finger, interactive "
+    "sensor-space plots), results.json and trial.mp4 into this folder.",
 )
 @click.option("--no-video", is_flag=True, help="Leave the trial video out of the report.")
+@click.option(
+    "--video-trial",
+    type=BoundedInt(0, 10**6),
+    default=None,
+    help="Trial (0-based) the report's video shows [default: the first detected failure "
+    "(a rejected grasp that held 0 or 2+ parts) and its retry].",
+)
 @click.option(
     "--resume",
     is_flag=True,
@@ -162,6 +170,7 @@ def binpick(as_json: bool, **kw: Any) -> None:
         table_kind=kw["table_kind"],
         use_load=False if kw["no_load"] else None,
     )
+    _check_video(kw, spec.trials)
     # Every destination, before the first grasp: a campaign is never lost at the end.
     report = kw["report_dir"]
     folder, name = (report, "--report") if report is not None else (PARTIAL, "partial results")
@@ -228,7 +237,12 @@ def _campaign(
         journal.close()
         try:
             saved = _save(
-                results, folder, report is not None, interrupted, video=not kw["no_video"]
+                results,
+                folder,
+                report is not None,
+                interrupted,
+                video=not kw["no_video"],
+                video_trial=kw["video_trial"],
             )
         except OSError as exc:
             raise SimpleHandsError(
@@ -280,8 +294,27 @@ def _result(results: dict[str, Any], compare: bool) -> dict[str, Any]:
     return common | {"strategy": first.spec.strategy} | one(first)
 
 
+def _check_video(kw: dict[str, Any], trials: int) -> None:
+    """``--video-trial`` names a trial of the campaign, for a report with its video."""
+    from simplehands.errors import ParameterError
+    from simplehands.tasks.binpick.video import check_video_trial
+
+    n = kw["video_trial"]
+    if n is None:
+        return
+    if kw["report_dir"] is None or kw["no_video"]:
+        raise ParameterError("--video-trial", n, "a trial of a --report with its video")
+    check_video_trial(n, trials)
+
+
 def _save(
-    results: dict[str, Any], folder: Path, report: bool, interrupted: bool, *, video: bool
+    results: dict[str, Any],
+    folder: Path,
+    report: bool,
+    interrupted: bool,
+    *,
+    video: bool,
+    video_trial: int | None = None,
 ) -> Path | None:
     """Write the report where asked; after an interrupt without ``--report``, results.json.
 
@@ -290,7 +323,9 @@ def _save(
     from simplehands.tasks.binpick.report import write_report, write_results
 
     if report:
-        return write_report(results, folder, video=video and not interrupted)
+        return write_report(
+            results, folder, video=video and not interrupted, video_trial=video_trial
+        )
     if interrupted:
         return write_results(results, folder)
     return None

@@ -135,7 +135,10 @@ def run_parallel(
     # No more workers than bins: each one only adds start-up.
     n = max(min(workers, len(jobs)), 1)
     pool = ProcessPoolExecutor(
-        max_workers=n, mp_context=ctx, initializer=_init_worker, initargs=(models.table_path, models.settings)
+        max_workers=n,
+        mp_context=ctx,
+        initializer=_init_worker,
+        initargs=(models.table_path, models.settings),
     )
     clean = False
     try:

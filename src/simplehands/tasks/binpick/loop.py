@@ -107,6 +107,19 @@ class Tote:
         return s.attempt(plan.xy, shake=plan.shake, sweep=plan.sweep, rng=self.act_rng,
                          regrasp=rule, max_regrasps=plan.regrasps)  # fmt: skip
 
+    def take_or_put_back(self, att: Any, decision: Decision | None) -> float:
+        """Take an accepted part out, or drop a rejected grasp back; the simulated
+        seconds it took (none after a diverged attempt: the bin is dropped anew)."""
+        if decision is None:
+            return 0.0
+        return float(self.session.take(att) if decision.accept else self.session.put_back())
+
+    def observe(self, att: Any, decision: Decision | None, plan: Plan) -> None:
+        """Remember what the hand saw (no truth): the localizer's count, or -1."""
+        count = -1 if decision is None else decision.count
+        accepted = decision is not None and decision.accept
+        self.history.append(Observation(att.xy, count, accepted, plan.sweep))
+
 
 def run_bin(
     job: BinJob,
@@ -114,37 +127,38 @@ def run_bin(
     *,
     on_record: Callable[[AttemptRecord], None] | None = None,
     recorder: Any = None,
+    film: Callable[[int, int], bool] | None = None,
 ) -> list[AttemptRecord]:
     """Run one bin's trials; one :class:`AttemptRecord` per attempt, in order.
 
     ``models``: the table's fitted models (default: fitted now); ``on_record`` is
-    called with each record as it is made; ``recorder`` films the first trial.
+    called with each record as it is made; ``recorder`` films the attempts that
+    ``film(t, k)`` selects (trial ``t`` of this job, 0-based; attempt ``k``, 1-based;
+    default: the first trial, its drop included).
     """
     models = models if models is not None else Models.of(job.spec, job.table_path)
+    wanted = film if film is not None else (lambda t, k: t == 0)
     decider = Decider(models.localizer)
-    tote = Tote.open(job, recorder)
+    tote = Tote.open(job, recorder if wanted(0, 1) else None)
     records: list[AttemptRecord] = []
     for t in range(job.n_trials):
         for k in range(1, job.spec.attempts + 1):
             tote.refill_if_needed()
+            if recorder is not None:
+                tote.session.runner.recorder = recorder if wanted(t, k) else None
             n_in_bin = tote.session.remaining
             plan = tote.plan()
             att = tote.attempt(plan, models)
             decision = None if att.status == "diverged" else decider.decide(att)
             score = None if decision is None else _score(models, att, decision)
-            back = 0.0
-            if decision is not None:
-                back = tote.session.take(att) if decision.accept else tote.session.put_back()
+            back = tote.take_or_put_back(att, decision)
             rec = _record(job, t, k, n_in_bin, tote.state, plan, att, decision, score, back)
-            count = -1 if decision is None else decision.count
-            tote.history.append(Observation(att.xy, count, rec.accept, plan.sweep))
+            tote.observe(att, decision, plan)
             records.append(rec)
             if on_record is not None:
                 on_record(rec)
             if rec.accept:
                 break
-        if t == 0:
-            tote.session.runner.recorder = None  # a video shows the first trial only
     return records
 
 

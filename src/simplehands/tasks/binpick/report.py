@@ -1,19 +1,20 @@
 """A self-contained HTML report of bin-picking campaigns, and the results as JSON.
 
-``report.html`` holds the results table, the plots (embedded as base64 PNG) and a
-video of one trial (``trial.mp4`` beside it, linked, so the page stays small);
+``report.html`` holds the results table, every parameter of the run (the resolved
+:class:`~simplehands.tasks.binpick.spec.CampaignSpec`, the hand's every field), the
+plots (base64 PNG at 200 dpi: success by attempt, every finger's encoder by outcome),
+an interactive Plotly sensor-space plot per strategy (plotly.js embedded, so the page
+works offline) and a video of one trial (``trial.mp4`` beside it, linked, so the
+page stays small; by default the first detected failure and its retry);
 ``results.json`` holds every number and every attempt record.
 """
 
 from __future__ import annotations
 
-import base64
 import html
-import io
 import json
 import math
 from collections.abc import Mapping
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -22,8 +23,6 @@ import numpy as np
 from simplehands._atomic import write_text_atomic
 from simplehands.errors import SimpleHandsError
 from simplehands.tasks.binpick.campaign import CampaignResult
-from simplehands.tasks.binpick.jobs import bin_jobs
-from simplehands.tasks.binpick.loop import run_bin
 from simplehands.tasks.binpick.score import wilson_interval
 
 #: The files a report folder may hold: this module writes them, and nothing else.
@@ -153,34 +152,6 @@ def success_curve(
     return k, picked / trials, ci
 
 
-def _png(fig: Any) -> str:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=90)
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
-    return base64.b64encode(buf.getvalue()).decode()
-
-
-#: Frames per simulated second of the trial video (a trial lasts 5-30 s).
-VIDEO_FPS = 15.0
-
-
-def record_video(
-    res: CampaignResult, table_path: str, path: Path, fps: float = VIDEO_FPS
-) -> Path | None:
-    """Re-simulate the campaign's first trial (same seeds, same trial) into an MP4."""
-    from simplehands.sim.render import FrameRecorder
-
-    job = replace(bin_jobs(res.spec, Path(table_path))[0], n_trials=1)
-    rec = FrameRecorder(width=320, height=240, fps=fps)
-    try:
-        run_bin(job, recorder=rec)
-        return rec.write_video(path)
-    finally:
-        rec.close()
-
-
 def write_results(results: Mapping[str, CampaignResult], out_dir: str | Path) -> Path:
     """Write ``results.json`` (every number and attempt record) into ``out_dir``."""
     out = Path(out_dir)
@@ -195,71 +166,120 @@ def write_report(
     *,
     video: bool = True,
     header: str = "",
+    video_trial: int | None = None,
 ) -> Path:
-    """Write ``report.html``, ``results.json`` (and ``trial.mp4``) into ``out_dir``."""
-    from simplehands.plots.binpick import plot_decisions, plot_success_by_attempt
+    """Write ``report.html``, ``results.json`` (and ``trial.mp4``) into ``out_dir``.
 
+    ``video_trial``: the trial to film (default: the first detected failure and its
+    retry, :mod:`~simplehands.tasks.binpick.video`).
+    """
     out = Path(out_dir)
     write_results(results, out)
-    curves = {name: success_curve(res) for name, res in results.items()}
-    figs = [("Trials picked by attempt k", _png(plot_success_by_attempt(curves)))]
-    for name, res in results.items():
-        recs = [r for r in res.records if r["outcome"] != "diverged"]
-        if not recs:
-            continue  # an interrupted campaign may have no attempt to plot yet
-        enc = np.array([r["encoders"] for r in recs]).reshape(len(recs), -1)
-        outcomes = np.array([r["outcome"] for r in recs], dtype=str)
-        figs.append(
-            (f"{name}: attempts in encoder space", _png(plot_decisions(enc, outcomes, title=name)))
-        )
-    video_html = ""
     first = next(iter(results.values()), None)
+    video_html = ""
     if video and first is not None and first.records:
-        try:
-            made = record_video(first, first.table["path"], out / "trial.mp4")
-        except Exception as exc:  # rendering is optional: the report says why it is missing
-            video_html = f"<p>No video: {html.escape(str(exc).splitlines()[0])}</p>"
-        else:
-            if made is not None:
-                video_html = (
-                    f"<h2>The first trial ({html.escape(first.spec.strategy)})</h2>"
-                    '<video src="trial.mp4" controls width="480"></video>'
-                    '<p><a href="trial.mp4">trial.mp4</a></p>'
-                )
-    rows = results_table(results)
-    table_html = "<table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in rows[0]) + "</tr>"
-    for r in rows[1:]:
-        table_html += "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>"
-    table_html += "</table>"
-    if first is not None:
-        # The resolved hand, every field (issue 12): which design produced these numbers.
-        design = dict(first.spec.design)
-        fields = {k: v for k, v in design.items() if k != "hand"} | design.get("hand", {})
-        table_html += (
-            "<h2>Hand</h2><table>"
-            + "".join(
-                f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(str(v))}</td></tr>"
-                for k, v in fields.items()
-            )
-            + "</table>"
-        )
+        video_html = _video_html(first, out, video_trial)
     body = [
         "<!doctype html><html><head><meta charset='utf-8'>",
         GENERATOR_MARK,
         "<title>simplehands bin picking</title>",
         "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}"
         "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px;"
-        "text-align:right}th{background:#eee}</style></head><body>",
+        "text-align:right}th{background:#eee}img{max-width:100%}</style></head><body>",
         "<h1>Bin picking: reach, grasp, withdraw, classify, retry</h1>",
         f"<p>{html.escape(header)}</p>" if header else "",
-        table_html,
+        _table_html(results_table(results)),
         "<p>Success = a true accept (one part, its pose class right). False accepts are "
         "counted over all accepts. Intervals are Wilson 95%.</p>",
-        *(f"<h2>{html.escape(t)}</h2><img src='data:image/png;base64,{b}'/>" for t, b in figs),
+        _parameters_html(first) if first is not None else "",
+        *_figures_html(results),
         video_html,
         "</body></html>",
     ]
     return write_text_atomic(out / "report.html", "\n".join(body))
+
+
+def _table_html(rows: list[list[str]]) -> str:
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in rows[0])
+    cells = ["".join(f"<td>{html.escape(c)}</td>" for c in r) for r in rows[1:]]
+    return f"<table><tr>{head}</tr>" + "".join(f"<tr>{c}</tr>" for c in cells) + "</table>"
+
+
+def parameters(res: CampaignResult) -> dict[str, Any]:
+    """Every parameter of the run: the resolved spec's fields (the strategies compared
+    share them, but ``strategy``), then the design's, then the hand's, each once."""
+    spec = res.spec.to_dict()
+    design = dict(spec.pop("design", {}))
+    spec.pop("hand", None)
+    hand = dict(design.pop("hand", {}))
+    return (
+        {f"campaign.{k}": v for k, v in spec.items()}
+        | {f"design.{k}": v for k, v in design.items()}
+        | {f"hand.{k}": v for k, v in hand.items()}
+    )
+
+
+def _parameters_html(res: CampaignResult) -> str:
+    rows = "".join(
+        f"<tr><th>{html.escape(k)}</th><td style='text-align:left'>"
+        f"{html.escape(json.dumps(_jsonable(v)))}</td></tr>"
+        for k, v in parameters(res).items()
+    )
+    return (
+        "<h2>Parameters</h2><p>The resolved campaign spec, the hand design and the hand, "
+        "every field (SI units, radians).</p>"
+        f"<table id='parameters'>{rows}</table>"
+    )
+
+
+def _figures_html(results: Mapping[str, CampaignResult]) -> list[str]:
+    """The PNG figures and, per strategy, its interactive sensor-space plot."""
+    from simplehands.plots.binpick import plot_decisions, plot_success_by_attempt
+    from simplehands.tasks.binpick.figures import plot_fingers, png_base64, sensor_space_html
+
+    curves = {name: success_curve(res) for name, res in results.items()}
+    parts = [_img("Trials picked by attempt k", png_base64(plot_success_by_attempt(curves)))]
+    plotly_js = True  # plotly.js once a page, with the first plot
+    for n, (name, res) in enumerate(results.items()):
+        recs = [r for r in res.records if r["outcome"] != "diverged"]
+        if not recs:
+            continue  # an interrupted campaign may have no attempt to plot yet
+        enc = np.array([r["encoders"] for r in recs]).reshape(len(recs), -1)
+        outcomes = np.array([r["outcome"] for r in recs], dtype=str)
+        parts.append(_img(f"{name}: attempts in encoder space (fingers 0 and 1)",
+                          png_base64(plot_decisions(enc, outcomes, title=name))))  # fmt: skip
+        parts.append(_img(f"{name}: every finger's encoder by outcome",
+                          png_base64(plot_fingers(enc, outcomes, title=name))))  # fmt: skip
+        labels = [f"trial {r['trial']}, attempt {r['attempt']}" for r in recs]
+        div = sensor_space_html(enc, outcomes, labels, title=f"{name}: sensor space",
+                                div_id=f"sensor-space-{n}", include_plotlyjs=plotly_js)  # fmt: skip
+        plotly_js = False
+        parts.append(f"<h2>{html.escape(name)}: sensor space (interactive)</h2>{div}")
+    return parts
+
+
+def _img(title: str, b64: str) -> str:
+    return f"<h2>{html.escape(title)}</h2><img src='data:image/png;base64,{b64}'/>"
+
+
+def _video_html(res: CampaignResult, out: Path, trial: int | None) -> str:
+    from simplehands.tasks.binpick.video import record_video
+
+    try:
+        made = record_video(res, res.table["path"], out / "trial.mp4", trial=trial)
+    except Exception as exc:  # rendering is optional: the report says why it is missing
+        return f"<p>No video: {html.escape(str(exc).splitlines()[0])}</p>"
+    same = (
+        "its re-simulated records equal the campaign's"
+        if made.matches
+        else "its re-simulated records differ from the campaign's (another CPU or build?)"
+    )
+    return (
+        f"<h2>Video: {html.escape(made.why)} ({html.escape(res.spec.strategy)})</h2>"
+        f"<p>Attempts {', '.join(map(str, made.attempts))} of trial {made.trial}; {same}.</p>"
+        '<video src="trial.mp4" controls width="480"></video>'
+        '<p><a href="trial.mp4">trial.mp4</a></p>'
+    )
 
 
 def _jsonable(obj: Any) -> Any:

@@ -65,8 +65,9 @@ class Score:
     pose_error: tuple[float, float] | None
 
 
-def score_attempt(model: Any, att: Any, accept: bool, predicted_class: int,
-                  pose: NDArray[np.float64]) -> Score:
+def score_attempt(
+    model: Any, att: Any, accept: bool, predicted_class: int, pose: NDArray[np.float64]
+) -> Score:
     """Score one decision (``accept``, ``predicted_class``, estimated ``pose``) on the
     simulator's truth of attempt ``att``, in the pose classes of the fitted ``model``.
 

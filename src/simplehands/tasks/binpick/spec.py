@@ -225,8 +225,6 @@ def bin_rngs(seed: int, b: int) -> tuple[np.random.Generator, np.random.Generato
     return np.random.default_rng(drop), np.random.default_rng(act)
 
 
-
-
 def campaign_hand(spec: CampaignSpec) -> Any:
     """The campaign's hand spec (the resolved design's)."""
     from simplehands.hands.simple_hand import SimpleHandSpec
