@@ -15,8 +15,9 @@ from simplehands.tasks.binpick.campaign import (
     run_comparison,
 )
 from simplehands.tasks.binpick.decide import Decider, Decision
-from simplehands.tasks.binpick.jobs import BinJob, Models, bin_jobs, localizer_settings
+from simplehands.tasks.binpick.jobs import bin_jobs
 from simplehands.tasks.binpick.loop import BIN_KEY, bin_rngs, bin_state, run_bin
+from simplehands.tasks.binpick.models import BinJob, Models, localizer_settings
 from simplehands.tasks.binpick.record import AttemptRecord
 from simplehands.tasks.binpick.spec import (
     PACKING,

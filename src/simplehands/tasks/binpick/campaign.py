@@ -23,9 +23,10 @@ from pathlib import Path
 from typing import Any
 
 from simplehands.tables.progress import Progress
-from simplehands.tasks.binpick.jobs import BinJob, Models, bin_jobs, run_parallel
+from simplehands.tasks.binpick.jobs import bin_jobs, run_parallel
 from simplehands.tasks.binpick.journal import Journal, critical
 from simplehands.tasks.binpick.loop import run_bin
+from simplehands.tasks.binpick.models import BinJob, Models
 from simplehands.tasks.binpick.record import AttemptRecord
 from simplehands.tasks.binpick.score import summarize
 from simplehands.tasks.binpick.spec import (

@@ -1,93 +1,21 @@
-"""A campaign's bins as jobs, the models they decide with, and the worker pool that runs them.
+"""A campaign's bins as jobs, and the worker pool that runs them.
 
-Each bin is a :class:`BinJob`; the fitted localizer (and ``regrasp``'s capture
-predictor) of a table are a :class:`Models`, loaded once per run in this process and
-once per worker process (the pool's initializer gives every worker its own), never
-a cache at module level shared by whichever code happens to ask.
+Each bin is a :class:`~simplehands.tasks.binpick.models.BinJob`; the pool's
+initializer gives every worker process its own
+:class:`~simplehands.tasks.binpick.models.Models`, fitted on the worker's first bin.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from simplehands._sigint import ignore_sigint, workers_ignore_sigint
+from simplehands.tasks.binpick.loop import run_bin
+from simplehands.tasks.binpick.models import BinJob, Models
 from simplehands.tasks.binpick.record import AttemptRecord
 from simplehands.tasks.binpick.spec import CampaignSpec
-from simplehands.tasks.binpick.tables import fit_localizer
-
-
-@dataclass(frozen=True, slots=True)
-class BinJob:
-    """One bin of a campaign: ``n_trials`` trials from ``first_trial`` on bin ``index``."""
-
-    spec: CampaignSpec
-    table_path: str
-    index: int
-    first_trial: int
-    n_trials: int
-
-
-def localizer_settings(spec: CampaignSpec) -> Any:
-    """The :class:`~simplehands.localize.LocalizerSettings` of a campaign."""
-    from simplehands.localize import LocalizerSettings
-
-    return LocalizerSettings(
-        threshold=spec.threshold,
-        position_tol=spec.class_position_tol,
-        angle_tol=spec.class_angle_tol,
-        min_class_size=spec.min_class_size,
-        n_neighbors=spec.n_neighbors,
-        use_load=spec.use_load,
-    )
-
-
-@dataclass
-class Models:
-    """The fitted models of one table and localizer settings, each fitted on first use.
-
-    Parameters
-    ----------
-    table_path : str
-        The training table's folder.
-    settings : LocalizerSettings
-    """
-
-    table_path: str
-    settings: Any
-    _localizer: Any = field(default=None, repr=False)
-    _capture: Any = field(default=None, repr=False)
-
-    @classmethod
-    def of(cls, spec: CampaignSpec, table_path: str | Path) -> Models:
-        """The models of a campaign's table."""
-        return cls(str(table_path), localizer_settings(spec))
-
-    def serves(self, spec: CampaignSpec, table_path: str | Path) -> bool:
-        """Whether these are the models of ``spec`` on ``table_path`` (a comparison's
-        strategies share them when they share the table)."""
-        return self.table_path == str(table_path) and self.settings == localizer_settings(spec)
-
-    @property
-    def localizer(self) -> Any:
-        """The fitted :class:`~simplehands.localize.Localizer`."""
-        if self._localizer is None:
-            self._localizer = fit_localizer(Path(self.table_path), self.settings)
-        return self._localizer
-
-    @property
-    def capture(self) -> Any:
-        """``regrasp``'s :class:`~simplehands.localize.capture.CapturePredictor`."""
-        if self._capture is None:
-            from simplehands.localize.capture import CapturePredictor
-            from simplehands.tables.storage import load
-
-            # regrasp's attempts are shaken and swept: learn from such grasps only.
-            table = load(Path(self.table_path))[0]
-            self._capture = CapturePredictor.from_table(table, preparation="shake+sweep")
-        return self._capture
 
 
 def bin_jobs(spec: CampaignSpec, table_path: Path) -> list[BinJob]:
@@ -111,8 +39,6 @@ def _init_worker(table_path: str, settings: Any) -> None:
 
 
 def _run_bin_job(job: BinJob) -> list[AttemptRecord]:
-    from simplehands.tasks.binpick.loop import run_bin
-
     return run_bin(job, _WORKER_MODELS[0])
 
 

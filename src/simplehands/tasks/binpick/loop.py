@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from simplehands.tasks.binpick.decide import Decider, Decision
-from simplehands.tasks.binpick.jobs import BinJob, Models
+from simplehands.tasks.binpick.models import BinJob, Models
 from simplehands.tasks.binpick.record import AttemptRecord
 from simplehands.tasks.binpick.score import Score, score_attempt
 from simplehands.tasks.binpick.spec import campaign_episode, campaign_hand, check_bin
