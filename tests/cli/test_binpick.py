@@ -69,7 +69,7 @@ def test_compare_reports_every_strategy_and_writes_the_report(cache: Path, tmp_p
     # One attempt a trial keeps the video of the first trial short (rendering is slow).
     code, out = invoke(
         "binpick", *TINY, "--attempts", "1", "--compare", "plain,shake", "--cache", str(cache),
-        "--report", str(rep), "--json",
+        "--report", str(rep), "--json", "--video-trial", "1",
     )  # fmt: skip
     assert code == 0, out
     doc = json.loads(out)
@@ -79,7 +79,20 @@ def test_compare_reports_every_strategy_and_writes_the_report(cache: Path, tmp_p
     page = (rep / "report.html").read_text()
     assert "<table>" in page and "data:image/png;base64," in page
     assert (rep / "trial.mp4").stat().st_size > 0 and 'src="trial.mp4"' in page
-    assert "<h2>Hand</h2>" in page and "n_fingers" in page
+    # Every parameter of the run, the resolved hand's every field.
+    assert "<h2>Parameters</h2>" in page
+    for key in doc["spec"]:
+        if key not in ("hand", "design"):
+            assert f"<th>campaign.{key}</th>" in page
+    for key in doc["spec"]["hand"]:
+        assert f"<th>hand.{key}</th>" in page
+    # Every finger, and an interactive sensor-space plot a strategy (plotly.js inline).
+    for name in ("plain", "shake"):
+        assert f"{name}: every finger&#x27;s encoder by outcome" in page
+    assert 'id="sensor-space-0"' in page and 'id="sensor-space-1"' in page
+    assert "Plotly.newPlot" in page and "cdn.plot.ly/plotly" not in page
+    # The video of the trial asked for, re-simulated to the campaign's records.
+    assert "of trial 1; its re-simulated records equal the campaign's" in page
     results = json.loads((rep / "results.json").read_text())
     assert len(results["plain"]["records"]) == doc["strategies"]["plain"]["attempts"]
 
@@ -103,6 +116,9 @@ def test_the_readable_summary_is_a_table(cache: Path) -> None:
         (("--workers", "-1"), "--workers="),
         (("--picks-per-bin", "11"), "--picks-per-bin="),
         (("--table-kind", "best"), "--table-kind="),
+        (("--video-trial", "1"), "--video-trial="),  # no --report to film into
+        (("--trials", "3", "--report", "r", "--video-trial", "3"), "--video-trial="),
+        (("--report", "r", "--video-trial", "1", "--no-video"), "--video-trial="),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(

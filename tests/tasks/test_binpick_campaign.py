@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import json
 import math
 from dataclasses import replace
 from pathlib import Path
@@ -248,3 +249,47 @@ def test_regrasp_learns_its_predictor_from_the_table(cache: Path) -> None:
     from simplehands.tasks.binpick.strategy import MAX_REGRASPS
 
     assert all(1 <= r["closes"] <= 1 + MAX_REGRASPS for r in res.records)
+
+
+def test_records_round_trip_through_attempt_record(tiny: bp.CampaignResult) -> None:
+    """The frozen record gives back the saved dict: the same keys in the same order."""
+    for r in tiny.records:
+        back = bp.AttemptRecord.from_dict(r).to_dict()
+        assert back == r and list(back) == list(r)
+
+
+def test_saved_records_rescore_to_their_outcomes(tiny: bp.CampaignResult) -> None:
+    """The score is a pure function of a saved record (an offline re-score)."""
+    from simplehands.tasks.binpick.score import rescore
+
+    for r in tiny.records:
+        assert rescore(r, TINY.class_position_tol, TINY.class_angle_tol) == r["outcome"]
+
+
+def test_shared_models_give_the_records_of_fresh_ones(tiny: bp.CampaignResult, cache: Path) -> None:
+    """A comparison fits the shared table's models once; a strategy run alone fits its
+    own: the records are the same, bit for bit (the determinism of one run)."""
+    res = run_comparison(TINY, ("shake", "plain"), cache=cache, workers=0, progress=False)
+    assert json.dumps(res["plain"].records) == json.dumps(tiny.records)
+
+
+def test_the_decider_reads_only_the_hands_sensors(tiny: bp.CampaignResult) -> None:
+    """What the decider is given: encoders, actuator and wrist load, never a pose."""
+    from simplehands.tasks.binpick.decide import Decider
+
+    model = bp.Models.of(TINY, tiny.table["path"]).localizer
+
+    class Sensors:  # an attempt with no truth in it at all
+        def __init__(self, r: dict[str, object]) -> None:
+            self.encoders = np.asarray(r["encoders"])
+            self.features = np.append(self.encoders, r["actuator"])
+            self.load = r["wrist_load"]
+
+        def features_with_load(self) -> np.ndarray:
+            return np.append(self.features, self.load)
+
+    for r in tiny.records:
+        if r["status"] == "diverged":
+            continue
+        d = Decider(model).decide(Sensors(r))
+        assert (d.accept, d.count, d.pose_class) == (r["accept"], r["count"], r["pose_class"])
