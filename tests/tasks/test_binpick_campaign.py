@@ -253,9 +253,10 @@ def test_regrasp_learns_its_predictor_from_the_table(cache: Path) -> None:
 
 def test_records_round_trip_through_attempt_record(tiny: bp.CampaignResult) -> None:
     """The frozen record gives back the saved dict: the same keys in the same order."""
-    for r in tiny.records:
-        back = bp.AttemptRecord.from_dict(r).to_dict()
+    for r, rec in zip(tiny.records, tiny.attempt_records, strict=True):
+        back = rec.to_dict()
         assert back == r and list(back) == list(r)
+        assert rec.diverged == (r["outcome"] == "diverged")
 
 
 def test_saved_records_rescore_to_their_outcomes(tiny: bp.CampaignResult) -> None:

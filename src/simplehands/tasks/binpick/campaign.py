@@ -49,6 +49,11 @@ class CampaignResult:
     interrupted: bool = False
     wall_seconds: float = 0.0
 
+    @property
+    def attempt_records(self) -> tuple[AttemptRecord, ...]:
+        """The records as frozen :class:`AttemptRecord` objects."""
+        return tuple(AttemptRecord.from_dict(r) for r in self.records)
+
     def to_dict(self) -> dict[str, Any]:
         """The spec, the summary numbers and the table (the records apart)."""
         return {
