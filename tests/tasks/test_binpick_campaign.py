@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import json
 import math
 from dataclasses import replace
 from pathlib import Path
@@ -13,7 +14,7 @@ import pytest
 from simplehands.errors import ParameterError
 from simplehands.tasks import binpick as bp
 from simplehands.tasks.binpick import CampaignSpec, run_campaign, run_comparison
-from simplehands.tasks.binpick_score import decision_outcome
+from simplehands.tasks.binpick.score import decision_outcome
 
 #: A tiny bin table may hold no single-object grasp on some CPU (bins are chaotic): the
 #: localizer then warns and never accepts, which these structural tests allow.
@@ -191,10 +192,10 @@ def test_a_campaign_can_leave_the_wrist_load_out(cache: Path) -> None:
     spec = replace(TINY, use_load=False)
     res = run_campaign(spec, cache=cache, workers=0, progress=False)
     assert res.summary["attempts"] >= spec.trials
-    model = bp._model(res.table["path"], spec)
+    model = bp.Models.of(spec, res.table["path"]).localizer
     hand = bp.campaign_hand(spec)
     assert not model.settings.use_load and model.n_features == hand.n_fingers + 1
-    with_load = bp._model(res.table["path"], TINY)
+    with_load = bp.Models.of(TINY, res.table["path"]).localizer
     assert with_load.settings.use_load and with_load.n_features == hand.n_fingers + 2
 
 
@@ -216,10 +217,10 @@ def test_regrasp_that_never_gives_up_is_shake_and_sweep(
     """With a predictor that trusts every close, regrasp makes exactly the attempts of
     shake+sweep on the same bins; with one that trusts none, every attempt closes
     1 + MAX_REGRASPS times and the given-up closes cost simulated time."""
-    from simplehands.tasks.binpick_strategy import MAX_REGRASPS, REGRASP_THRESHOLD
+    from simplehands.tasks.binpick.strategy import MAX_REGRASPS, REGRASP_THRESHOLD
 
     sure = _Constant(REGRASP_THRESHOLD)  # P == threshold: lift
-    monkeypatch.setattr(bp, "_capture", lambda path: sure)
+    monkeypatch.setattr(bp.Models, "capture", property(lambda self: sure))
     spec = replace(TINY, trials=2)
     res = run_comparison(spec, ("shake+sweep", "regrasp"), cache=cache, workers=0, progress=False)
     ss, rg = res["shake+sweep"].records, res["regrasp"].records
@@ -228,7 +229,7 @@ def test_regrasp_that_never_gives_up_is_shake_and_sweep(
     assert len(sure.readings) == len(rg) and all(e.shape == (5,) for e in sure.readings)
 
     doubt = _Constant(REGRASP_THRESHOLD - 1e-9)
-    monkeypatch.setattr(bp, "_capture", lambda path: doubt)
+    monkeypatch.setattr(bp.Models, "capture", property(lambda self: doubt))
     again = run_campaign(replace(spec, strategy="regrasp"), cache=cache, workers=0, progress=False)
     ok = [r for r in again.records if r["status"] != "diverged"]
     assert ok and all(r["closes"] == 1 + MAX_REGRASPS for r in ok)
@@ -242,9 +243,54 @@ def test_regrasp_that_never_gives_up_is_shake_and_sweep(
 def test_regrasp_learns_its_predictor_from_the_table(cache: Path) -> None:
     spec = replace(TINY, strategy="regrasp", table_kind="strategy", trials=2)
     res = run_campaign(spec, cache=cache, workers=0, progress=False)
-    cp = bp._capture(res.table["path"])
+    cp = bp.Models.of(spec, res.table["path"]).capture
     # Every row of regrasp's own table is a shake+sweep grasp with its close recorded.
     assert cp.n_samples == spec.table_samples
-    from simplehands.tasks.binpick_strategy import MAX_REGRASPS
+    from simplehands.tasks.binpick.strategy import MAX_REGRASPS
 
     assert all(1 <= r["closes"] <= 1 + MAX_REGRASPS for r in res.records)
+
+
+def test_records_round_trip_through_attempt_record(tiny: bp.CampaignResult) -> None:
+    """The frozen record gives back the saved dict: the same keys in the same order."""
+    for r, rec in zip(tiny.records, tiny.attempt_records, strict=True):
+        back = rec.to_dict()
+        assert back == r and list(back) == list(r)
+        assert rec.diverged == (r["outcome"] == "diverged")
+
+
+def test_saved_records_rescore_to_their_outcomes(tiny: bp.CampaignResult) -> None:
+    """The score is a pure function of a saved record (an offline re-score)."""
+    from simplehands.tasks.binpick.score import rescore
+
+    for r in tiny.records:
+        assert rescore(r, TINY.class_position_tol, TINY.class_angle_tol) == r["outcome"]
+
+
+def test_shared_models_give_the_records_of_fresh_ones(tiny: bp.CampaignResult, cache: Path) -> None:
+    """A comparison fits the shared table's models once; a strategy run alone fits its
+    own: the records are the same, bit for bit (the determinism of one run)."""
+    res = run_comparison(TINY, ("shake", "plain"), cache=cache, workers=0, progress=False)
+    assert json.dumps(res["plain"].records) == json.dumps(tiny.records)
+
+
+def test_the_decider_reads_only_the_hands_sensors(tiny: bp.CampaignResult) -> None:
+    """What the decider is given: encoders, actuator and wrist load, never a pose."""
+    from simplehands.tasks.binpick.decide import Decider
+
+    model = bp.Models.of(TINY, tiny.table["path"]).localizer
+
+    class Sensors:  # an attempt with no truth in it at all
+        def __init__(self, r: dict[str, object]) -> None:
+            self.encoders = np.asarray(r["encoders"])
+            self.features = np.append(self.encoders, r["actuator"])
+            self.load = r["wrist_load"]
+
+        def features_with_load(self) -> np.ndarray:
+            return np.append(self.features, self.load)
+
+    for r in tiny.records:
+        if r["status"] == "diverged":
+            continue
+        d = Decider(model).decide(Sensors(r))
+        assert (d.accept, d.count, d.pose_class) == (r["accept"], r["count"], r["pose_class"])
