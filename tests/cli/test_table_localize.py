@@ -69,6 +69,24 @@ def test_table_plot(tables: tuple[Path, Path], tmp_path: Path) -> None:
     assert (tmp_path / "t.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_table_plot_html_is_an_interactive_sensor_space_page(
+    tables: tuple[Path, Path], tmp_path: Path
+) -> None:
+    from simplehands.plots.sensor_space import plot_data
+
+    page = tmp_path / "t.html"
+    code, text = invoke(
+        *("table", "plot", str(tables[0]), "--out", str(tmp_path / "t.png"), "--html", str(page))
+    )
+    assert code == 0, text
+    traces = plot_data(page.read_text(encoding="utf-8"))
+    # Every grasp of the table is one point; every finger is an axis in rad.
+    assert sum(len(t["dimensions"][0]["values"]) for t in traces) == SAMPLES
+    assert [d["label"] for d in traces[0]["dimensions"]] == [
+        f"finger {i} (rad)" for i in range(len(traces[0]["dimensions"]))
+    ]
+
+
 def test_localize_fit_predict_eval_ambiguity(tables: tuple[Path, Path], tmp_path: Path) -> None:
     model = tmp_path / "m.npz"
     code, text = invoke("localize", "fit", str(tables[0]), "--out", str(model), "--json")

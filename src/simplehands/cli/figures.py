@@ -39,8 +39,16 @@ from simplehands.cli.output import emit, json_option
     show_default=True,
     help="Section 3: grasps in each table.",
 )
+@click.option(
+    "--workers",
+    type=int,
+    default=None,
+    help="Section 2: worker processes for its four parts (default: one per CPU; 0: none).",
+)
 @json_option
-def figures(out_dir: Path, fmt: str, section: str, samples: int, as_json: bool) -> None:
+def figures(
+    out_dir: Path, fmt: str, section: str, samples: int, workers: int | None, as_json: bool
+) -> None:
     """Write the paper's Figs. 4-9 (or, with --section 3, Figs. 10-12) and the numbers
     behind them into OUT."""
     if section == "3":
@@ -56,7 +64,9 @@ def figures(out_dir: Path, fmt: str, section: str, samples: int, as_json: bool) 
         return
     from simplehands.tasks.section2 import reproduce_all
 
-    summary = reproduce_all(out_dir, fmt=fmt, progress=False if as_json else None)
+    summary = reproduce_all(
+        out_dir, fmt=fmt, progress=False if as_json else None, workers=workers
+    )
     emit(summary, as_json, summary=_summary_text(summary, out_dir))
 
 

@@ -23,7 +23,13 @@ from simplehands.cli.output import emit, json_option
     is_flag=True,
     help="A small bin-picking campaign (20 trials, 300-grasp table): minutes, not ~30 min.",
 )
-@click.option("--workers", type=int, default=None, help="Dask workers for the training table.")
+@click.option(
+    "--workers",
+    type=int,
+    default=None,
+    help="Worker processes for the figures, the training table and the bins "
+    "(default: one per CPU; 0: all in this process).",
+)
 @click.option(
     "--cache", type=click.Path(path_type=Path), default=None, help="Training-table cache folder."
 )
@@ -43,7 +49,12 @@ def reproduce(
     summary = reproduce_paper(
         out_dir, quick=quick, workers=workers, cache=cache, progress=False if as_json else None
     )
-    lines = [f"reproduced into {out_dir}/index.html ({'quick' if quick else 'full'})"]
+    lines = [
+        f"reproduced into {out_dir}/index.html ({'quick' if quick else 'full'}, "
+        f"{summary['wall_s']} s)"
+    ]
     for name, r in summary["binpick"].items():
         lines.append(f"  {name}: {100 * r['success_per_attempt']:.1f}% per attempt")
+    for st in summary["stages"]:
+        lines.append(f"  {st['stage']}: {st['wall_s']} s wall, {st['cpu_s']} s CPU")
     emit(summary, as_json, summary="\n".join(lines))

@@ -217,7 +217,14 @@ def info(table_dir: Path, as_json: bool) -> None:
     type=click.Path(path_type=Path),
     help="Figure to write: .png, .pdf or .svg.",
 )
-def plot(table_dir: Path, out_file: Path) -> None:
+@click.option(
+    "--html",
+    "html_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Also write an interactive sensor-space page (Plotly, works offline).",
+)
+def plot(table_dir: Path, out_file: Path, html_file: Path | None) -> None:
     """Scatter the table in encoder space, coloured by final pose class (Fig. 11b);
     a dynamic Barrett table: Fig. 10 (resting poses, outliers, one grasp per cluster)."""
     from simplehands._atomic import check_figure_path
@@ -228,6 +235,8 @@ def plot(table_dir: Path, out_file: Path) -> None:
 
     check_figure_path(out_file, "--out")
     writable_file("--out", out_file)
+    if html_file is not None:
+        writable_file("--html", html_file, suffixes=(".html",))
     if load_metadata(table_dir)["spec"].get("generator") == "barrett-dynamic":
         from simplehands.cli.sim_grasp import _prepare_gl
 
@@ -243,3 +252,8 @@ def plot(table_dir: Path, out_file: Path) -> None:
     title = f"{spec.objects}, {spec.scene} scene, {spec.generator}: {found.n_classes} classes"
     plot_table_classes(found.encoders, found.labels, out_file, before=found.before, title=title)
     click.echo(f"wrote {out_file}")
+    if html_file is not None:
+        from simplehands.plots.sensor_space import class_names, write_sensor_space_page
+
+        write_sensor_space_page(found.encoders, class_names(found.labels), html_file, title=title)
+        click.echo(f"wrote {html_file}")

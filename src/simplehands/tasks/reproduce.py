@@ -20,6 +20,8 @@ from __future__ import annotations
 import html
 import json
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -114,6 +116,37 @@ CAMPAIGN = {
 PAPER_STRATEGIES = ("plain", "shake", "sweep", "shake+sweep")
 
 
+class StageClock:
+    """Wall and CPU time of each stage of a run, CPU time of its worker processes included.
+
+    CPU time is this process's (:func:`time.process_time`) plus that of the child
+    processes that ended during the stage (``RUSAGE_CHILDREN``): every pool a stage
+    starts is shut down, its workers reaped, before the stage ends.
+    """
+
+    def __init__(self) -> None:
+        self.stages: list[dict[str, Any]] = []
+
+    @staticmethod
+    def _cpu() -> float:
+        import resource
+
+        child = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return time.process_time() + child.ru_utime + child.ru_stime
+
+    @contextmanager
+    def stage(self, name: str) -> Iterator[dict[str, Any]]:
+        """Time the block as stage ``name``; the yielded dict may be renamed or annotated."""
+        row: dict[str, Any] = {"stage": name}
+        t0, c0 = time.perf_counter(), self._cpu()
+        try:
+            yield row
+        finally:
+            row["wall_s"] = round(time.perf_counter() - t0, 1)
+            row["cpu_s"] = round(self._cpu() - c0, 1)
+            self.stages.append(row)
+
+
 def reproduce_paper(
     out_dir: str | Path,
     *,
@@ -132,7 +165,9 @@ def reproduce_paper(
     quick : bool
         The small campaign (:data:`CAMPAIGN`), minutes instead of half an hour.
     workers : int, optional
-        Dask workers for the training table (``None``: every core).
+        Worker processes for the Section 2 parts, the training table and the bins
+        (``None``: one per CPU; 0: everything in this process). The jobs are pure
+        functions of their seeds, so this changes no result, only the time.
     cache : path, optional
         Training-table cache (default ``~/.cache/simplehands/tables``).
     progress : bool, optional
@@ -145,53 +180,94 @@ def reproduce_paper(
     -------
     dict
         ``section2`` (the numbers behind Figs. 4-9), ``binpick`` (per strategy:
-        success per attempt and its 95 % interval), ``seconds``, ``quick``.
+        success per attempt and its 95 % interval), ``stages`` (wall and CPU seconds
+        of each stage), ``quick``, ``campaign``.
     """
-    from simplehands.tasks.binpick import CampaignSpec, run_comparison
-    from simplehands.tasks.binpick_report import write_report
+    from simplehands.tables.executor import cpu_count
+    from simplehands.tasks.binpick import CampaignSpec
     from simplehands.tasks.section2 import reproduce_all
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    n = cpu_count() if workers is None else workers
+    clock = StageClock()
     t0 = time.perf_counter()
-    section2 = reproduce_all(out / "section2", progress=progress)
-    t1 = time.perf_counter()
+    with clock.stage("Section 2: Figs. 4-9"):
+        section2 = reproduce_all(out / "section2", progress=progress, workers=n)
     settings = {"objects": "cylinder:10", **CAMPAIGN[quick], **(campaign or {})}
-    spec = CampaignSpec(**settings)
-    results = run_comparison(
-        spec, PAPER_STRATEGIES, cache=cache, workers=workers, progress=progress
-    )
-    write_report(
-        results,
-        out / "binpick",
-        video=False,
-        header=f"simplehands reproduce: {spec.objects}, {spec.trials} trials a strategy, "
-        f"{spec.attempts} attempts, seed {spec.seed}, a {spec.table_samples}-grasp table",
-    )
-    binpick = {
-        name: {
-            "success_per_attempt": res.summary["success_per_attempt"],
-            "ci95": res.summary["ci95"],
-            "attempts": res.summary["attempts"],
-            "false_accept_rate": res.summary["false_accept_rate"],
-        }
-        for name, res in results.items()
-    }
+    results = _campaigns(CampaignSpec(**settings), clock, cache, n, progress)
+    with clock.stage("bin-picking report and sensor space"):
+        sensor = _report(results, out, settings)
     summary: dict[str, Any] = {
         "quick": quick,
         "campaign": settings,
+        "workers": n,
         "section2": section2,
-        "binpick": binpick,
-        "seconds": {
-            "section2": round(t1 - t0, 1),
-            "binpick": round(time.perf_counter() - t1, 1),
-        },
+        "binpick": {name: _numbers_of(res) for name, res in results.items()},
+        "stages": clock.stages,
+        "wall_s": round(time.perf_counter() - t0, 1),
     }
     write_text_atomic(
         out / "results.json", json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
     )
-    write_text_atomic(out / "index.html", page(summary, out))
+    write_text_atomic(out / "index.html", page(summary, out, sensor))
     return summary
+
+
+def _campaigns(
+    spec: Any, clock: StageClock, cache: str | Path | None, workers: int, progress: bool | None
+) -> dict[str, Any]:
+    """The paper's four strategies on the same bins, one timed stage each.
+
+    The training table is shared (``table_kind="mixed"``): the first campaign builds
+    it (its stage says so), the others load it from the cache.
+    """
+    from dataclasses import replace
+
+    from simplehands.tasks.binpick import run_campaign
+
+    results: dict[str, Any] = {}
+    for s in PAPER_STRATEGIES:
+        with clock.stage(f"bin picking: {s}") as row:
+            res = run_campaign(replace(spec, strategy=s), cache=cache, workers=workers, progress=progress)
+            if res.table.get("built_now"):
+                row["stage"] += f" (and its {spec.table_samples}-grasp training table)"
+        results[s] = res
+        if res.interrupted:
+            break
+    return results
+
+
+def _report(results: dict[str, Any], out: Path, settings: dict[str, Any]) -> str:
+    """Write the campaigns' report; return the sensor-space plot of their attempts."""
+    import numpy as np
+
+    from simplehands.plots.sensor_space import sensor_space_html
+    from simplehands.tasks.binpick_report import write_report
+
+    write_report(
+        results,
+        out / "binpick",
+        video=False,
+        header=f"simplehands reproduce: {settings['objects']}, {settings['trials']} trials a "
+        f"strategy, {settings['attempts']} attempts, seed {settings['seed']}, a "
+        f"{settings['table_samples']}-grasp table",
+    )
+    recs = [
+        (name, r) for name, res in results.items() for r in res.records if r["outcome"] != "diverged"
+    ]
+    if not recs:
+        return "<p>No attempt to plot.</p>"
+    enc = np.array([r["encoders"] for _, r in recs], dtype=float).reshape(len(recs), -1)
+    groups = np.array([str(r["outcome"]) for _, r in recs], dtype=str)
+    return sensor_space_html(
+        enc, groups, title=f"{len(recs)} attempts of the four strategies, by outcome"
+    )
+
+
+def _numbers_of(res: Any) -> dict[str, Any]:
+    keys = ("success_per_attempt", "ci95", "attempts", "false_accept_rate")
+    return {k: res.summary[k] for k in keys}
 
 
 def _row(item: Item, measured: str, images: list[str]) -> str:
@@ -213,8 +289,25 @@ def _numbers(part: Any) -> str:
     return f"<pre>{html.escape(text)}</pre>"
 
 
-def page(summary: dict[str, Any], out: Path) -> str:
-    """The HTML page: one row per item, claim beside measurement beside command."""
+def _stages(summary: dict[str, Any]) -> str:
+    rows = "".join(
+        f"<tr><td>{html.escape(st['stage'])}</td><td>{st['wall_s']}</td><td>{st['cpu_s']}</td></tr>"
+        for st in summary["stages"]
+    )
+    return (
+        f"<h2>Where the time went</h2><p>{summary['workers']} worker process(es); CPU time "
+        "counts the workers' too, so it exceeds the wall time when they ran in parallel.</p>"
+        "<table><tr><th>stage</th><th>wall (s)</th><th>CPU (s)</th></tr>"
+        f"{rows}<tr><td><b>total</b></td><td>{summary['wall_s']}</td>"
+        f"<td>{round(sum(st['cpu_s'] for st in summary['stages']), 1)}</td></tr></table>"
+    )
+
+
+def page(summary: dict[str, Any], out: Path, sensor: str = "") -> str:
+    """The HTML page: one row per item, claim beside measurement beside command.
+
+    ``sensor`` is an HTML fragment (the interactive sensor-space plot) for its section.
+    """
     rows = []
     for key, item in SECTION2.items():
         images = [
@@ -244,13 +337,16 @@ def page(summary: dict[str, Any], out: Path) -> str:
         "img{max-width:360px;display:block;margin:4px 0}pre{font-size:11px}"
         "</style></head><body>"
         "<h1>Generality and Simple Hands, reproduced</h1>"
-        f"<p>Mode: {mode}; Section 2 took {summary['seconds']['section2']} s, the "
-        f"bin-picking campaign {summary['seconds']['binpick']} s. Numbers: "
+        f"<p>Mode: {mode}; {summary['wall_s']} s in all (stages below). Numbers: "
         "<a href='results.json'>results.json</a>.</p>"
         "<table><tr><th>item</th><th>the paper</th><th>measured now</th>"
         "<th>command</th><th>departure from the paper</th></tr>"
         + "".join(rows)
         + "</table><h2>Not reproduced</h2><ul>"
         + missing
-        + "</ul></body></html>\n"
+        + "</ul><h2>Sensor space</h2><p>Every attempt of the campaigns as a point of "
+        "finger encoders, coloured by its outcome (zoom, hover, click the legend).</p>"
+        + sensor
+        + _stages(summary)
+        + "</body></html>\n"
     )
