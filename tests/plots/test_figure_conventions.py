@@ -15,7 +15,9 @@ import pytest
 from simplehands._atomic import FIGURE_DPI, save_figure_atomic
 from simplehands.errors import ParameterError
 from simplehands.plots.binpick import plot_decisions, plot_success_by_attempt
+from simplehands.plots.design import plot_headline, plot_importance, plot_pareto
 from simplehands.plots.disk import plot_potential_surface
+from simplehands.plots.localize import plot_confusion, plot_coverage, plot_reliability
 from simplehands.plots.table import plot_encoder_scatter
 
 #: A unit, or what a dimensionless quantity counts, in parentheses or brackets.
@@ -36,13 +38,43 @@ def _figures() -> list[object]:
         plot_potential_surface(x, y, x**2 - y**2),
         plot_success_by_attempt({"plain": (k, np.array([0.2, 0.3, 0.4]), ci)}),
         plot_decisions(enc, np.array(["true_accept"] * 40), title="t"),
+        *_design_figures(rng),
+        *_localize_figures(),
     ]
+
+
+def _design_figures(rng: np.random.Generator) -> list[object]:
+    p_one = rng.uniform(0, 1, 20)
+    row = {"friction_low": 0.1, "friction_high": 0.2}
+    row |= {"success_est_3f": 0.3, "success_est_load_3f": 0.4}
+    row |= {"success_est_5f": None, "success_est_load_5f": 0.5}
+    return [
+        plot_pareto(rng.uniform(0, 1, 20), p_one, rng.integers(3, 6, 20), p_one > 0.5),
+        plot_importance({"p_one": {"friction": 0.7, "fingers": 0.3}}),
+        plot_headline([row]),
+    ]
+
+
+def _localize_figures() -> list[object]:
+    result = {
+        "curve": [{"coverage": 0.5, "precision": 0.9}, {"coverage": 0.8, "precision": 0.8}],
+        "reliability": {
+            "bin_confidence": [0.2, 0.8],
+            "bin_accuracy": [0.3, 0.7],
+            "bin_count": [5, 9],
+            "ece": [0.05],
+        },
+        "confusion": np.eye(3, dtype=int),
+    }
+    return [plot_coverage(result), plot_reliability(result), plot_confusion(result)]
 
 
 def test_every_axis_says_its_unit() -> None:
     for fig in _figures():
         for ax in fig.axes:  # type: ignore[attr-defined]
             names = [ax.get_xlabel(), ax.get_ylabel()]
+            if ax.get_label() == "<colorbar>":
+                names = [n for n in names if n]  # a colorbar labels its one axis
             if hasattr(ax, "get_zlabel"):
                 names.append(ax.get_zlabel())
             for name in names:

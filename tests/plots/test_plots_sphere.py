@@ -38,5 +38,5 @@ def test_surface_figures_have_a_full_and_a_zoomed_row() -> None:
     assert len(fig.axes) == 12
     plt.close(fig)
     fig = plot_single_surface(_panel())
-    assert fig.axes[0].get_xlabel() == "x / R"
+    assert fig.axes[0].get_xlabel() == "x (units of R)"
     plt.close(fig)

@@ -31,6 +31,8 @@ import pytest
 from simplehands.plots.sensor_space import plot_data, sensor_space_html
 from simplehands.tasks.reproduce import NOT_REPRODUCED, SECTION2, page, reproduce_paper
 
+#: A unit, or what a dimensionless quantity counts, in parentheses or brackets.
+UNIT = re.compile(r"[(\[].+[)\]]")
 TINY = {"objects": "cylinder:3", "trials": 2, "attempts": 1, "table_samples": 10}
 FIGURES = ["fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig9_well", "nonisolated"]
 
@@ -183,11 +185,30 @@ def test_the_sensor_space_plot_holds_every_attempt_by_group() -> None:
     # A 10-grasp table may hold no single-part grasp on some CPU (bins are chaotic).
     "ignore:the table holds no single-object grasp:simplehands.errors.SimpleHandsWarning"
 )
-def test_the_pipeline_page_shows_every_item_and_nothing_is_broken(tmp_path: Path) -> None:
+def test_the_pipeline_page_shows_every_item_and_nothing_is_broken(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from matplotlib.figure import Figure
+
+    labels: list[tuple[str, str]] = []  # (file, axis label) of every figure written
+    savefig = Figure.savefig
+
+    def checked_savefig(fig: Figure, fname: Any, *args: Any, **kw: Any) -> None:
+        for ax in fig.axes:
+            names = [ax.get_xlabel(), ax.get_ylabel()]
+            names += [ax.get_zlabel()] if hasattr(ax, "get_zlabel") else []
+            labels.extend((str(fname), n) for n in names if n or ax.get_label() != "<colorbar>")
+        savefig(fig, fname, *args, **kw)
+
+    monkeypatch.setattr(Figure, "savefig", checked_savefig)
     out = tmp_path / "repro"
     summary = reproduce_paper(
         out, quick=True, workers=0, cache=tmp_path / "cache", progress=False, campaign=TINY
     )
+    # Figs. 4-9 and the bin report's figures (workers=0: all drawn in this process).
+    assert len({f for f, _ in labels}) >= len(FIGURES) + 2
+    unitless = [(Path(f).name, n) for f, n in labels if not UNIT.search(n)]
+    assert unitless == [], "every axis label names its unit"
     text = (out / "index.html").read_text(encoding="utf-8")
     for item in SECTION2.values():
         assert item.name in text

@@ -43,14 +43,18 @@ def search(as_json: bool, **kw: Any) -> None:
             scene_friction=kw["scene_friction"],
             sampler_seed=kw["seed"],
         )
-    res = run_study(
-        kw["out"],
-        trials=kw["trials"],
-        spec=spec,
-        workers=kw["workers"],
-        scheduler=kw["scheduler"],
-        resume=kw["resume"],
-    )
+    from simplehands.tables.progress import Progress
+
+    with Progress(kw["trials"], "design trials", enabled=False if as_json else None) as bar:
+        res = run_study(
+            kw["out"],
+            trials=kw["trials"],
+            spec=spec,
+            workers=kw["workers"],
+            scheduler=kw["scheduler"],
+            resume=kw["resume"],
+            on_complete=lambda n: bar.update(n - bar.done),
+        )
     emit(res, as_json, summary=f"design study {res['out']}: {res['complete']} complete trials")
 
 

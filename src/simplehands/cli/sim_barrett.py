@@ -81,7 +81,7 @@ def grasp_barrett(kw: dict[str, Any], scene_kind: str, as_json: bool) -> None:
         "sim_time": out.sim_time,
         "seed": kw["seed"],
     }
-    save_recording(recorder, kw, result)
+    save_recording(recorder, kw, result, progress=False if as_json else None)
     enc = ", ".join(f"{math.degrees(v):.1f}" for v in result["encoders"])
     lines = [
         f"barrett grasp of {scene.obj.name} ({result['resting_pose']}): status {out.status}",

@@ -217,7 +217,7 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     result["design"] = design.to_dict()
     result["scene"] = scene.to_dict()
     result["seed"] = kw["seed"]
-    save_recording(recorder, kw, result)
+    save_recording(recorder, kw, result, progress=False if as_json else None)
     emit(result, as_json, summary=_summary(result))
 
 

@@ -18,15 +18,27 @@ def single_object(kw: dict[str, Any]) -> Any:
     return make_object(kw["object_name"], **overrides)
 
 
-def save_recording(recorder: Any, kw: dict[str, Any], result: dict[str, Any]) -> None:
+def save_recording(
+    recorder: Any, kw: dict[str, Any], result: dict[str, Any], *, progress: bool | None = None
+) -> None:
     """Write the frames (``--frames``) and video (``--video``) a grasp recorded into
-    their destinations, add their names to ``result``, and close the recorder."""
+    their destinations, add their names to ``result``, and close the recorder.
+
+    ``progress``: a bar per frame on a terminal (``False`` with ``--json``; ``None``:
+    on unless ``-q``; :class:`~simplehands.tables.progress.Progress`).
+    """
     if recorder is None:
         return
+    from simplehands.tables.progress import Progress
+
+    enabled = progress
     try:
         if kw.get("frames_dir") is not None:
-            result["frames"] = len(recorder.write_frames(kw["frames_dir"]))
+            with Progress(len(recorder.frames), "frames", enabled=enabled) as bar:
+                paths = recorder.write_frames(kw["frames_dir"], on_frame=bar.update)
+            result["frames"] = len(paths)
         if kw.get("video") is not None:
-            result["video"] = str(recorder.write_video(kw["video"]))
+            with Progress(len(recorder.frames), "video frames", enabled=enabled) as bar:
+                result["video"] = str(recorder.write_video(kw["video"], on_frame=bar.update))
     finally:
         recorder.close()

@@ -35,9 +35,9 @@ def plot_pareto(
     ax.scatter(
         friction[front], p_one[front], facecolors="none", edgecolors="k", s=40, label="Pareto front"
     )
-    fig.colorbar(sc, ax=ax, label="fingers")
-    ax.set_xlabel("hand friction")
-    ax.set_ylabel("P(exactly one held), shake+sweep")
+    fig.colorbar(sc, ax=ax, label="fingers (count)")
+    ax.set_xlabel("hand friction (coefficient)")
+    ax.set_ylabel("P(exactly one held), shake+sweep (probability)")
     ax.set_ylim(-0.02, 1.02)
     ax.legend(loc="upper left")
     fig.tight_layout()
@@ -57,7 +57,8 @@ def plot_importance(importance: Mapping[str, Mapping[str, float]]) -> Figure:
     for k, (obj, imp) in enumerate(importance.items()):
         ax.barh(y + k * h, [imp.get(p, 0.0) for p in names], height=h, label=obj)
     ax.set_yticks(y + 0.4 - h / 2, names)
-    ax.set_xlabel("fANOVA importance")
+    ax.set_ylabel("design parameter (name)")
+    ax.set_xlabel("fANOVA importance (fraction of variance)")
     ax.legend(fontsize="small")
     fig.tight_layout()
     return fig
@@ -76,8 +77,8 @@ def plot_headline(rows: Sequence[Mapping[str, Any]]) -> Figure:
             v = np.array([np.nan if r[f"{key}_{n}f"] is None else r[f"{key}_{n}f"] for r in rows])
             ax.plot(mid, v, style, marker="o", color=colour, label=f"{n} fingers, {label}")
     ax.axhline(0.5, color="grey", lw=0.8, ls=":")
-    ax.set_xlabel("hand friction (band centre)")
-    ax.set_ylabel("best estimated success per attempt")
+    ax.set_xlabel("hand friction, band centre (coefficient)")
+    ax.set_ylabel("best estimated success per attempt (fraction)")
     ax.set_ylim(-0.02, 1.02)
     ax.legend(fontsize="small")
     fig.tight_layout()

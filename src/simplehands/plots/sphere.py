@@ -66,7 +66,7 @@ def plot_eigenvalues(
     finite = eigenvalues[np.isfinite(eigenvalues)]
     ax.set_ylim(max(float(finite.min()), -4.0) * 1.1, float(finite.max()) * 1.3)
     ax.set_xlim(0.0, 1.0)
-    ax.set_xlabel("sphere radius r / palm radius R")
+    ax.set_xlabel("sphere radius r (units of the palm radius R)")
     ax.set_ylabel("stiffness eigenvalue  [k / R$^2$]")
     ax.set_title("Centred sphere, three line fingers (Fig. 5)")
     ax.legend(loc="lower right", fontsize=8)
@@ -145,9 +145,9 @@ def plot_surfaces(full: Sequence[SurfacePanel], zoom: Sequence[SurfacePanel], *,
     for j in range(n):
         _draw_surface(axes[0, j], full[j])
         _draw_surface(axes[1, j], zoom[j])
-        axes[1, j].set_xlabel("x / R")
-    axes[0, 0].set_ylabel("y / R (full view)")
-    axes[1, 0].set_ylabel("y / R (zoomed)")
+        axes[1, j].set_xlabel("x (units of R)")
+    axes[0, 0].set_ylabel("y, full view (units of R)")
+    axes[1, 0].set_ylabel("y, zoomed (units of R)")
     fig.suptitle(
         f"{title}\nU - U(0) [k rad$^2$]; gold: basin rim; dashed: a finger's plane "
         "leaves the sphere; x: saddles",
@@ -163,6 +163,6 @@ def plot_single_surface(panel: SurfacePanel, *, ax: Any = None) -> Any:
     else:
         fig = ax.figure
     _draw_surface(ax, panel)
-    ax.set_xlabel("x / R")
-    ax.set_ylabel("y / R")
+    ax.set_xlabel("x (units of R)")
+    ax.set_ylabel("y (units of R)")
     return fig

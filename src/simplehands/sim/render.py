@@ -10,6 +10,7 @@ imageio-ffmpeg (the optional ``video`` extra), each written atomically.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -78,8 +79,13 @@ class FrameRecorder:
             self._renderer.close()
             self._renderer = None
 
-    def write_frames(self, folder: str | os.PathLike[str]) -> list[Path]:
-        """Write ``frame_00000.png`` ... into ``folder``; returns the paths."""
+    def write_frames(
+        self, folder: str | os.PathLike[str], *, on_frame: Callable[[], None] | None = None
+    ) -> list[Path]:
+        """Write ``frame_00000.png`` ... into ``folder``; returns the paths.
+
+        ``on_frame`` is called after each frame is written (a progress bar's step).
+        """
         import matplotlib
 
         matplotlib.use("Agg")
@@ -93,10 +99,17 @@ class FrameRecorder:
             with atomic_path(path) as tmp:
                 mpimg.imsave(tmp, frame, format="png")
             paths.append(path)
+            if on_frame is not None:
+                on_frame()
         return paths
 
-    def write_video(self, path: str | os.PathLike[str]) -> Path:
-        """Encode the frames as an H.264 MP4 (needs imageio-ffmpeg)."""
+    def write_video(
+        self, path: str | os.PathLike[str], *, on_frame: Callable[[], None] | None = None
+    ) -> Path:
+        """Encode the frames as an H.264 MP4 (needs imageio-ffmpeg).
+
+        ``on_frame`` is called after each frame is encoded (a progress bar's step).
+        """
         try:
             import imageio_ffmpeg
         except ImportError:
@@ -116,5 +129,7 @@ class FrameRecorder:
             writer.send(None)
             for frame in self.frames:
                 writer.send(np.ascontiguousarray(frame))
+                if on_frame is not None:
+                    on_frame()
             writer.close()
         return Path(path)

@@ -5,17 +5,23 @@ item through :class:`Progress`. On a terminal it is a tqdm bar (rate and ETA) on
 stderr; elsewhere (logs, CI, a pipe) it is an INFO line of the ``simplehands`` logger
 every ``log_interval`` seconds and one at the end, so logs stay short. The CLI turns it
 off with ``--json`` and ``-q`` (the logger's level is then WARNING).
+
+The environment variable ``SIMPLEHANDS_PROGRESS=bar`` draws the bar on any stream (a
+CI log that shows carriage returns well, a test); ``--json`` and ``-q`` still win.
 """
 
 from __future__ import annotations
 
 import logging
+import os
 import sys
 import threading
 import time
 from typing import Any, TextIO
 
 LOG = logging.getLogger("simplehands.progress")
+#: Set to ``bar`` to draw the bar whether or not the stream is a terminal.
+FORCE_ENV = "SIMPLEHANDS_PROGRESS"
 
 
 class Progress:
@@ -60,7 +66,8 @@ class Progress:
         pkg = logging.getLogger("simplehands")
         quiet = pkg.level != logging.NOTSET and pkg.level > logging.INFO
         self.enabled = enabled is not False and not quiet
-        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        forced = os.environ.get(FORCE_ENV, "") == "bar"
+        self.tty = forced or bool(getattr(self.stream, "isatty", lambda: False)())
         self.log_interval = log_interval
         self.done = 0
         self.start = time.perf_counter()

@@ -20,6 +20,9 @@ from __future__ import annotations
 
 import json
 import math
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -197,6 +200,7 @@ def run_study(
     workers: int = 1,
     scheduler: str | None = None,
     resume: bool = False,
+    on_complete: Callable[[int], None] | None = None,
 ) -> dict[str, Any]:
     """Run (or resume) the study in ``out`` until ``trials`` trials are complete.
 
@@ -214,6 +218,9 @@ def run_study(
         Address of a Dask scheduler whose workers run the trials instead.
     resume : bool
         Continue the study already in ``out`` (else ``out`` must hold none).
+    on_complete : callable, optional
+        Called with the number of complete trials whenever it changes (a progress
+        bar), from a thread of this process that reads the study's storage.
 
     Returns
     -------
@@ -241,6 +248,45 @@ def run_study(
         write_text_atomic(out / SPEC_FILE, json.dumps(spec.to_dict(), indent=1))
     study = load_study(out, spec)
     requeued = _requeue_running(study) if resume else 0
+    with _watch(study, on_complete):
+        _run_workers(out, trials, workers, scheduler)
+    return {"complete": _n_complete(load_study(out, spec)), "requeued": requeued, "out": str(out)}
+
+
+@contextmanager
+def _watch(
+    study: Any, on_complete: Callable[[int], None] | None, interval: float = 1.0
+) -> Iterator[None]:
+    """Call ``on_complete(n)`` as the study's count of complete trials changes; the
+    trials may run in other processes, so the shared storage is read every ``interval``."""
+    if on_complete is None:
+        yield
+        return
+    stop = threading.Event()
+    seen = [-1]
+
+    def check() -> None:
+        n = _n_complete(study)
+        if n != seen[0]:
+            seen[0] = n
+            on_complete(n)
+
+    def loop() -> None:
+        while not stop.wait(interval):
+            check()
+
+    check()
+    thread = threading.Thread(target=loop, name="design-progress", daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        stop.set()
+        thread.join()
+        check()
+
+
+def _run_workers(out: Path, trials: int, workers: int, scheduler: str | None) -> None:
     if scheduler is not None:
         from dask.distributed import Client
 
@@ -255,4 +301,3 @@ def run_study(
 
         with ProcessPoolExecutor(workers) as pool:
             list(pool.map(work, [str(out)] * workers, [trials] * workers, range(workers)))
-    return {"complete": _n_complete(load_study(out, spec)), "requeued": requeued, "out": str(out)}
