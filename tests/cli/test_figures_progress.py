@@ -60,9 +60,7 @@ def test_figures_command_shows_progress_but_not_with_json(
     assert "figures:" not in quiet.stderr
 
 
-def test_video_frames_have_a_bar_per_frame(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_video_frames_have_a_bar_per_frame(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     # Frames made up (no rendering): the bar counts what is written.
     for progress, expect in ((None, True), (False, False)):
         rec = FrameRecorder(width=16, height=8)

@@ -64,9 +64,7 @@ def figures(
         return
     from simplehands.tasks.section2 import reproduce_all
 
-    summary = reproduce_all(
-        out_dir, fmt=fmt, progress=False if as_json else None, workers=workers
-    )
+    summary = reproduce_all(out_dir, fmt=fmt, progress=False if as_json else None, workers=workers)
     emit(summary, as_json, summary=_summary_text(summary, out_dir))
 
 

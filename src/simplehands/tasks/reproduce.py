@@ -229,7 +229,9 @@ def _campaigns(
     results: dict[str, Any] = {}
     for s in PAPER_STRATEGIES:
         with clock.stage(f"bin picking: {s}") as row:
-            res = run_campaign(replace(spec, strategy=s), cache=cache, workers=workers, progress=progress)
+            res = run_campaign(
+                replace(spec, strategy=s), cache=cache, workers=workers, progress=progress
+            )
             if res.table.get("built_now"):
                 row["stage"] += f" (and its {spec.table_samples}-grasp training table)"
         results[s] = res
@@ -254,7 +256,10 @@ def _report(results: dict[str, Any], out: Path, settings: dict[str, Any]) -> str
         f"{settings['table_samples']}-grasp table",
     )
     recs = [
-        (name, r) for name, res in results.items() for r in res.records if r["outcome"] != "diverged"
+        (name, r)
+        for name, res in results.items()
+        for r in res.records
+        if r["outcome"] != "diverged"
     ]
     if not recs:
         return "<p>No attempt to plot.</p>"
