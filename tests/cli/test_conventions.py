@@ -115,3 +115,25 @@ def test_predict_help_shows_the_syntax_that_works() -> None:
     result = CliRunner().invoke(cli, ["localize", "predict", "-h"])
     assert "--encoders 0.9 --encoders 0.8" in " ".join(result.output.split())
     assert "after the option" not in result.output
+
+
+@pytest.mark.parametrize(
+    ("words", "cword", "expect"),
+    [("simplehands tab", 1, "plain,table"), ("simplehands table build --ou", 3, "plain,--out")],
+)
+def test_shell_completion_completes_commands_and_options(
+    words: str, cword: int, expect: str
+) -> None:
+    # What the line of docs/guide/cli.md installs: bash asks the program itself.
+    env = dict(os.environ, COMP_WORDS=words, COMP_CWORD=str(cword))
+    env["_SIMPLEHANDS_COMPLETE"] = "bash_complete"
+    proc = run(env=env)
+    assert proc.returncode == 0, proc.stderr
+    assert expect in proc.stdout.splitlines()
+
+
+def test_shell_completion_script_is_generated_for_each_shell() -> None:
+    for shell in ("bash", "zsh", "fish"):
+        proc = run(env=dict(os.environ, _SIMPLEHANDS_COMPLETE=f"{shell}_source"))
+        assert proc.returncode == 0, (shell, proc.stderr)
+        assert "_SIMPLEHANDS_COMPLETE" in proc.stdout, shell

@@ -17,7 +17,12 @@ from simplehands.errors import ParameterError
 from simplehands.plots.binpick import plot_decisions, plot_success_by_attempt
 from simplehands.plots.design import plot_headline, plot_importance, plot_pareto
 from simplehands.plots.disk import plot_potential_surface
-from simplehands.plots.localize import plot_confusion, plot_coverage, plot_reliability
+from simplehands.plots.localize import (
+    plot_confusion,
+    plot_coverage,
+    plot_evaluation,
+    plot_reliability,
+)
 from simplehands.plots.table import plot_encoder_scatter
 
 #: A unit, or what a dimensionless quantity counts, in parentheses or brackets.
@@ -55,8 +60,8 @@ def _design_figures(rng: np.random.Generator) -> list[object]:
     ]
 
 
-def _localize_figures() -> list[object]:
-    result = {
+def _evaluation() -> dict[str, object]:
+    return {
         "curve": [{"coverage": 0.5, "precision": 0.9}, {"coverage": 0.8, "precision": 0.8}],
         "reliability": {
             "bin_confidence": [0.2, 0.8],
@@ -66,7 +71,22 @@ def _localize_figures() -> list[object]:
         },
         "confusion": np.eye(3, dtype=int),
     }
+
+
+def _localize_figures() -> list[object]:
+    result = _evaluation()
     return [plot_coverage(result), plot_reliability(result), plot_confusion(result)]
+
+
+@pytest.mark.parametrize("fmt", ["png", "pdf", "svg"])
+def test_localize_eval_writes_its_figures_in_the_format_asked(tmp_path: Path, fmt: str) -> None:
+    # `localize eval --plot DIR --plot-format FMT`: a folder has no extension to follow.
+    paths = plot_evaluation(_evaluation(), tmp_path, fmt=fmt)
+    assert [Path(p).name for p in paths] == [
+        f"{n}.{fmt}" for n in ("coverage", "reliability", "confusion")
+    ]
+    for p in paths:
+        assert Path(p).read_bytes().startswith(MAGIC[f".{fmt}"])
 
 
 def test_every_axis_says_its_unit() -> None:

@@ -239,6 +239,13 @@ def predict(
     default=None,
     help="Folder for the evaluation figures.",
 )
+@click.option(
+    "--plot-format",
+    type=click.Choice(["png", "pdf", "svg"]),
+    default="png",
+    show_default=True,
+    help="Format of the --plot figures.",
+)
 @json_option
 def eval_(
     train_dir: Path,
@@ -247,6 +254,7 @@ def eval_(
     resolution: float,
     seed: int,
     plot_dir: Path | None,
+    plot_format: str,
     as_json: bool,
     **settings: Any,
 ) -> None:
@@ -275,7 +283,7 @@ def eval_(
     if plot_dir is not None:
         from simplehands.plots.localize import plot_evaluation
 
-        result["plots"] = plot_evaluation(result, plot_dir)
+        result["plots"] = plot_evaluation(result, plot_dir, fmt=plot_format)
     emit(result, as_json, summary=_eval_text(result))
 
 

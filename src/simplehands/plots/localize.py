@@ -58,17 +58,18 @@ def plot_confusion(result: dict[str, Any], ax: Any = None) -> Figure:
     return fig
 
 
-def plot_evaluation(result: dict[str, Any], out_dir: str | Path) -> list[str]:
-    """Write the three figures into ``out_dir``; return their paths."""
+def plot_evaluation(result: dict[str, Any], out_dir: str | Path, fmt: str = "png") -> list[str]:
+    """Write the three figures into ``out_dir`` as ``fmt`` (png, pdf, svg); return their
+    paths."""
     out = Path(out_dir)
     paths = []
     for name, fn in (
-        ("coverage.png", plot_coverage),
-        ("reliability.png", plot_reliability),
-        ("confusion.png", plot_confusion),
+        ("coverage", plot_coverage),
+        ("reliability", plot_reliability),
+        ("confusion", plot_confusion),
     ):
         fig = fn(result)
-        paths.append(str(save_figure_atomic(fig, out / name)))
+        paths.append(str(save_figure_atomic(fig, out / f"{name}.{fmt}", param="--plot-format")))
         plt.close(fig)
     return paths
 
