@@ -208,7 +208,7 @@ def test_the_pipeline_page_shows_every_item_and_nothing_is_broken(
     # Figs. 4-9 and the bin report's figures (workers=0: all drawn in this process).
     assert len({f for f, _ in labels}) >= len(FIGURES) + 2
     unitless = [(Path(f).name, n) for f, n in labels if not UNIT.search(n)]
-    assert unitless == [], "every axis label names its unit"
+    assert unitless == [], f"every axis label names its unit: {sorted(set(unitless))}"
     text = (out / "index.html").read_text(encoding="utf-8")
     for item in SECTION2.values():
         assert item.name in text

@@ -182,6 +182,8 @@ def plot_sliding_path(
         ax.plot(closed[:, 0], closed[:, 1], color=cmap(i / max(1, len(polygons) - 1)), lw=1.5)
     ax.plot(path_xy[:, 0], path_xy[:, 1], "k-", lw=2, label="centroid path")
     ax.set_aspect("equal")
+    ax.set_xlabel("x (length unit of the prism)")
+    ax.set_ylabel("y (length unit of the prism)")
     ax.legend(fontsize=8, loc="lower right")
     ax.set_title("Equilibria along a path (ends and middle drawn)", fontsize=9)
     ax2 = fig.add_subplot(1, 2, 2)

@@ -123,7 +123,9 @@ def _draw_surface(ax: Any, panel: SurfacePanel) -> None:
     ax.set_aspect("equal")
     ax.set_title(panel.title, fontsize=9)
     ax.tick_params(labelsize=7)
-    ax.figure.colorbar(cf, ax=ax, shrink=0.8, format="%.2g").ax.tick_params(labelsize=6)
+    bar = ax.figure.colorbar(cf, ax=ax, shrink=0.8, format="%.2g")
+    bar.ax.tick_params(labelsize=6)
+    bar.set_label("U - U(0) (k rad$^2$)", fontsize=6)
 
 
 def plot_surfaces(full: Sequence[SurfacePanel], zoom: Sequence[SurfacePanel], *, title: str) -> Any:
@@ -145,9 +147,10 @@ def plot_surfaces(full: Sequence[SurfacePanel], zoom: Sequence[SurfacePanel], *,
     for j in range(n):
         _draw_surface(axes[0, j], full[j])
         _draw_surface(axes[1, j], zoom[j])
-        axes[1, j].set_xlabel("x (units of R)")
-    axes[0, 0].set_ylabel("y, full view (units of R)")
-    axes[1, 0].set_ylabel("y, zoomed (units of R)")
+        for i, view in enumerate(("full view", "zoomed")):
+            # Every panel has its own scale (the zoomed row especially): each says it.
+            axes[i, j].set_xlabel("x (units of R)", fontsize=7)
+            axes[i, j].set_ylabel(f"y, {view} (units of R)", fontsize=7)
     fig.suptitle(
         f"{title}\nU - U(0) [k rad$^2$]; gold: basin rim; dashed: a finger's plane "
         "leaves the sphere; x: saddles",
