@@ -41,9 +41,9 @@ def test_figures_draw_a_bar_on_a_terminal_and_none_when_off(
 ) -> None:
     for progress, expect in ((None, True), (False, False)):
         term = _Terminal()
-        monkeypatch.setattr(sys, "stderr", term)
-        section2.reproduce_all(tmp_path / str(progress), progress=progress, workers=0)
-        monkeypatch.undo()
+        with monkeypatch.context() as patch:  # (undo only this: PARTS stays patched)
+            patch.setattr(sys, "stderr", term)
+            section2.reproduce_all(tmp_path / str(progress), progress=progress, workers=0)
         assert ("figures: 100%" in term.getvalue() and "1/1" in term.getvalue()) is expect
 
 
@@ -66,10 +66,10 @@ def test_video_frames_have_a_bar_per_frame(tmp_path: Path, monkeypatch: pytest.M
         rec = FrameRecorder(width=16, height=8)
         rec.frames = [np.full((8, 16, 3), 40 * i, dtype=np.uint8) for i in range(3)]
         term = _Terminal()
-        monkeypatch.setattr(sys, "stderr", term)
         result: dict[str, object] = {}
-        save_recording(rec, {"frames_dir": tmp_path / str(progress)}, result, progress=progress)
-        monkeypatch.undo()
+        with monkeypatch.context() as patch:
+            patch.setattr(sys, "stderr", term)
+            save_recording(rec, {"frames_dir": tmp_path / str(progress)}, result, progress=progress)
         assert result["frames"] == 3
         assert ("frames: 100%" in term.getvalue() and "3/3" in term.getvalue()) is expect
 

@@ -45,7 +45,15 @@ def search(as_json: bool, **kw: Any) -> None:
         )
     from simplehands.tables.progress import Progress
 
-    with Progress(kw["trials"], "design trials", enabled=False if as_json else None) as bar:
+    bars: list[Progress] = []
+
+    def on_complete(n: int) -> None:
+        # The bar starts with the first count, after run_study has checked its input.
+        if not bars:
+            bars.append(Progress(kw["trials"], "design trials", enabled=False if as_json else None))
+        bars[0].update(n - bars[0].done)
+
+    try:
         res = run_study(
             kw["out"],
             trials=kw["trials"],
@@ -53,8 +61,11 @@ def search(as_json: bool, **kw: Any) -> None:
             workers=kw["workers"],
             scheduler=kw["scheduler"],
             resume=kw["resume"],
-            on_complete=lambda n: bar.update(n - bar.done),
+            on_complete=on_complete,
         )
+    finally:
+        for bar in bars:
+            bar.close()
     emit(res, as_json, summary=f"design study {res['out']}: {res['complete']} complete trials")
 
 
