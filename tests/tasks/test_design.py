@@ -123,8 +123,10 @@ def test_study_resumes_after_a_kill(tmp_path: Path) -> None:
         proc.wait()
     before = _complete(out)
     assert 1 <= before < 50
-    res = run_study(out, trials=before + 2, resume=True)
+    seen: list[int] = []  # the progress hook: counts of complete trials as they change
+    res = run_study(out, trials=before + 2, resume=True, on_complete=seen.append)
     assert res["complete"] == before + 2
+    assert seen[0] == before and seen[-1] == before + 2 and seen == sorted(set(seen))
     from optuna.trial import TrialState
 
     assert not load_study(out).get_trials(states=(TrialState.RUNNING,))
