@@ -134,6 +134,12 @@ def test_study_resumes_after_a_kill(tmp_path: Path) -> None:
     assert len(rows) == before + 2
     summary = write_report(out)
     assert (out / "trials.parquet").exists() and (out / "report.html").exists()
+    import matplotlib.image as mpimg
+
+    from simplehands._atomic import FIGURE_DPI
+
+    # The headline figure is 6.4 inches wide: at >= 200 dpi, >= 1280 pixels.
+    assert mpimg.imread(out / "headline.png").shape[1] >= 6.4 * FIGURE_DPI
     assert list((out / "front").glob("*.toml"))
     assert summary["pareto"] >= 1
     # Every front TOML resolves as a hand.

@@ -152,9 +152,12 @@ def write_report(out: Path) -> dict[str, Any]:
         "headline": plot_headline(head),
         "importance": plot_importance(_importances(out)),
     }
+    from simplehands._atomic import save_figure_atomic
+
     for name, fig in figs.items():
-        fig.savefig(out / f"{name}.png", dpi=110)
-        fig.savefig(out / f"{name}.pdf")
+        # At the project's figure resolution (>= 200 dpi), each file written atomically.
+        save_figure_atomic(fig, out / f"{name}.png")
+        save_figure_atomic(fig, out / f"{name}.pdf")
     _html(out, summary, rows)
     return summary
 
