@@ -166,6 +166,16 @@ def test_chromium_catches_a_corrupt_image_and_a_missing_file(tmp_path: Path) -> 
     assert broken_local_refs(dom, index.parent) == ["binpick/report.html"]
 
 
+def test_a_missing_chromium_skips_here_and_fails_under_ci(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    monkeypatch.delenv("CI", raising=False)
+    with pytest.raises(pytest.skip.Exception, match="no chromium"):
+        chromium()
+    monkeypatch.setenv("CI", "true")
+    with pytest.raises(pytest.fail.Exception, match="CI=true"):
+        chromium()
+
+
 def test_the_sensor_space_plot_holds_every_attempt_by_group() -> None:
     enc = np.arange(15, dtype=float).reshape(5, 3) / 10.0
     groups = np.array(["b", "a", "b", "b", "a"])
