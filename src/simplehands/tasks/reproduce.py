@@ -300,8 +300,10 @@ def _stages(summary: dict[str, Any]) -> str:
         for st in summary["stages"]
     )
     return (
-        f"<h2>Where the time went</h2><p>{summary['workers']} worker process(es); CPU time "
-        "counts the workers' too, so it exceeds the wall time when they ran in parallel.</p>"
+        f"<h2>Where the time went</h2><p>{summary['workers']} worker process(es). CPU time "
+        "counts the workers' too: with the cores to itself a stage's CPU time can reach "
+        "the wall time times the workers; far below the wall time, the machine was busy "
+        "with other work.</p>"
         "<table><tr><th>stage</th><th>wall (s)</th><th>CPU (s)</th></tr>"
         f"{rows}<tr><td><b>total</b></td><td>{summary['wall_s']}</td>"
         f"<td>{round(sum(st['cpu_s'] for st in summary['stages']), 1)}</td></tr></table>"
