@@ -42,6 +42,7 @@ def sensor_space_figure(
     -------
     plotly.graph_objects.Figure
     """
+    import plotly.colors
     import plotly.graph_objects as go
 
     enc = np.asarray(encoders, dtype=float).reshape(len(groups), -1)
@@ -59,7 +60,14 @@ def sensor_space_figure(
         )
     fig.update_traces(diagonal_visible=False, showupperhalf=False)
     side = 180 * max(enc.shape[1], 2)
-    fig.update_layout(title=title, width=side + 200, height=side, dragmode="select")
+    # D3's palette: plotly's default puts blue and purple side by side, hard to tell apart.
+    fig.update_layout(
+        title=title,
+        width=side + 200,
+        height=side,
+        dragmode="select",
+        colorway=plotly.colors.qualitative.D3,
+    )
     return fig
 
 
