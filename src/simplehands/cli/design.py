@@ -43,14 +43,29 @@ def search(as_json: bool, **kw: Any) -> None:
             scene_friction=kw["scene_friction"],
             sampler_seed=kw["seed"],
         )
-    res = run_study(
-        kw["out"],
-        trials=kw["trials"],
-        spec=spec,
-        workers=kw["workers"],
-        scheduler=kw["scheduler"],
-        resume=kw["resume"],
-    )
+    from simplehands.tables.progress import Progress
+
+    bars: list[Progress] = []
+
+    def on_complete(n: int) -> None:
+        # The bar starts with the first count, after run_study has checked its input.
+        if not bars:
+            bars.append(Progress(kw["trials"], "design trials", enabled=False if as_json else None))
+        bars[0].update(n - bars[0].done)
+
+    try:
+        res = run_study(
+            kw["out"],
+            trials=kw["trials"],
+            spec=spec,
+            workers=kw["workers"],
+            scheduler=kw["scheduler"],
+            resume=kw["resume"],
+            on_complete=on_complete,
+        )
+    finally:
+        for bar in bars:
+            bar.close()
     emit(res, as_json, summary=f"design study {res['out']}: {res['complete']} complete trials")
 
 

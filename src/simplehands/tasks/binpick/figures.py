@@ -58,7 +58,7 @@ def plot_fingers(encoders: NDArray[np.float64], outcomes: NDArray[np.str_], titl
     bins = np.linspace(np.min(enc), np.max(enc), 21) if enc.size else 20
     for i, ax in enumerate(axes.flat):
         if i >= n:
-            ax.set_visible(False)
+            ax.remove()  # an empty grid cell: no axes, not a hidden unlabelled one
             continue
         for name, color in COLORS.items():
             sel = np.asarray(outcomes) == name
