@@ -9,6 +9,7 @@ simulation becomes ``status="diverged"``, never an exception.
 
 from __future__ import annotations
 
+import functools
 import math
 import threading
 import time
@@ -166,6 +167,12 @@ def physics_for(hand: SimpleHandSpec, scene: SceneSpec) -> Physics:
     return ph
 
 
+@functools.cache
+def _default_episode() -> EpisodeSpec:
+    """``EpisodeSpec()``, made once (frozen; its validation costs a batch each time)."""
+    return EpisodeSpec()
+
+
 def run_grasp(
     hand: SimpleHandSpec,
     scene: SceneSpec,
@@ -193,7 +200,7 @@ def run_grasp(
     -------
     GraspOutcome
     """
-    ep = episode or EpisodeSpec()
+    ep = episode or _default_episode()
     t_wall = time.perf_counter()
     physics = physics_for(hand, scene)
     runner = Runner(physics, ep.chunk_steps, ep.penetration_tol, recorder, trace)
@@ -305,10 +312,10 @@ def _descend(runner: Runner, ep: EpisodeSpec) -> None:
     if ep.reach_depth is not None:
         limit = max(limit, ep.reach_depth)
         ph.set_wrist_velocity(vz=-ep.reach_speed)
-        runner.run_until(lambda: ph.wrist_target()[2] <= limit, 10.0)
+        runner.run_until(lambda: ph.wrist_target_z() <= limit, 10.0)
     else:
         ph.set_wrist_velocity(vz=-ep.reach_speed)
-        runner.run_until(lambda: ph.hand_in_contact() or ph.wrist_target()[2] <= limit, 10.0)
+        runner.run_until(lambda: ph.hand_in_contact() or ph.wrist_target_z() <= limit, 10.0)
     ph.set_wrist_velocity()
     target = ph.wrist_target()
     # With a reach depth the servo keeps aiming at it (the wrist yields, force-limited,
@@ -322,33 +329,25 @@ def _descend(runner: Runner, ep: EpisodeSpec) -> None:
 def _settle(runner: Runner, ep: EpisodeSpec, start: float) -> bool:
     """Run until the quasi-static detector fires (True) or its timeout (False).
 
-    Speeds are displacements over one chunk divided by its duration: mean speeds,
-    which frictional stick-slip chatter (instantaneous spikes of 0.1 rad/s while the
-    encoders creep by microradians) does not keep above the thresholds.
+    The detector sees mean speeds over each chunk (``Physics.settle_probe``); no
+    sample is taken while the ramp still has more than a chunk to go.
     """
     ph = runner.physics
     det = SettleDetector(ep.settle, start)
-    h = ph.n_hand_angles
-    x0, t0 = ph.settle_sample(), ph.time
+    probe = ph.settle_probe()
+    t0 = ph.time
     chunk_time, joint_still = runner.chunk_time, ep.settle.joint_speed
 
     def done() -> bool:
-        nonlocal x0, t0
+        nonlocal t0
         t = ph.time
         if t + chunk_time < start:
             return False  # still ramping: no need to sample yet
-        x1 = ph.settle_sample()
-        dt = max(t - t0, 1e-12)
-        step = x1 - x0
-        x0, t0 = x1, t
-        joint = float(np.abs(step[:h]).max(initial=0.0)) / dt
+        joint, linear, hand = probe.speeds(max(t - t0, 1e-12), joint_still)
+        t0 = t
         if joint > joint_still:
             return det.update(t, joint, math.inf)  # moving: the objects cannot matter
-        # NaN marks an object not touching the hand at either sample: not counted.
-        s3 = np.fmax(step[h:] * step[h:], 0.0).reshape(-1, 3)  # fmax(NaN, 0) = 0
-        r2 = s3.sum(axis=1)  # row 0: the palm, then the objects
-        linear = math.sqrt(float(r2.max())) / dt
-        return det.update(t, joint, linear, math.sqrt(float(r2[0])) / dt)
+        return det.update(t, joint, linear, hand)
 
     return runner.run_until(done, start - ph.time + ep.settle.timeout)
 
@@ -384,7 +383,7 @@ def _rise_to(runner: Runner, ep: EpisodeSpec, goal: float) -> None:
     and hold it there (the simulated hand follows through its servos)."""
     ph = runner.physics
     ph.set_wrist_velocity(vz=ep.lift_speed)
-    runner.run_until(lambda: ph.wrist_target()[2] >= goal, 10.0)
+    runner.run_until(lambda: ph.wrist_target_z() >= goal, 10.0)
     ph.set_wrist_velocity()
     target = ph.wrist_target()
     target[2] = goal

@@ -27,6 +27,7 @@ from simplehands.hands.mjcf import (
 )
 from simplehands.hands.simple_hand import SimpleHandSpec
 from simplehands.sim.scene import SceneLayout, SceneSpec, initial_state, scene_mjcf
+from simplehands.sim.settle import ChunkSpeeds
 
 #: MuJoCo warnings that mean the step went wrong (the others are informational).
 _BAD_WARNINGS = (
@@ -116,11 +117,21 @@ class Physics:
         self._warn = d.warning.number
         self._bad_mask = np.zeros(len(self._warn), bool)
         self._bad_mask[self._bad_warnings] = True
-        self._qpos, self._qvel, self._xpos = d.qpos, d.qvel, d.xpos
-        n_h, n_o = len(self._hand_rot_qpos), len(self._obj_body)
-        self._sample = np.empty(n_h + 3 + 3 * n_o)
-        self._sample_obj = self._sample[n_h + 3 :].reshape(n_o, 3)
+        self._qpos, self._qvel, self._xpos, self._act = d.qpos, d.qvel, d.xpos, d.act
+        self._wrist_z_act = int(self._wrist_act[2])
+        n_o = len(self._obj_body)
         self._flags = np.zeros((n_o + 1, 3), bool)
+        # The settle sample in two reads: the hinges from qpos, and the palm with every
+        # object from xpos (one ``take``); ``_touch_pair[g1, g2]`` is 1 + the index of
+        # the object a contact of geoms g1 and g2 puts against the hand, else n + 1 (a
+        # spare slot), so that one fancy index marks every touching object.
+        self._xyz_bodies = np.concatenate([[self._palm], self._obj_body]).astype(np.intp)
+        hand_obj = np.where(self._is_hand_geom[:, None], self._geom_obj[None, :] + 1, n_o + 1)
+        self._touch_pair = np.minimum(hand_obj, hand_obj.T).astype(np.intp)
+        self._touch_init = np.zeros(n_o + 2, bool)
+        self._touch_init[0] = True  # the palm always counts
+        self._start: tuple[SceneSpec | None, Any] = (None, None)
+        self._probe: ChunkSpeeds | None = None
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -128,7 +139,9 @@ class Physics:
         """Back to the scene's start: hand open at its start height, objects placed."""
         m, d = self._m, self._d
         mujoco.mj_resetData(m, d)
-        palm_z, poses = initial_state(self.hand, self.scene)
+        if self._start[0] is not self.scene:  # a batch resets to one scene's start
+            self._start = (self.scene, initial_state(self.hand, self.scene))
+        palm_z, poses = self._start[1]
         d.qpos[self._wrist_q[2]] = palm_z
         d.act[self._wrist_act[2]] = palm_z
         for k, pose in enumerate(poses):
@@ -203,6 +216,10 @@ class Physics:
     def set_wrist_target(self, target: Any) -> None:
         """Move the wrist servos' targets (x, y, z of the palm centre, yaw)."""
         self._d.act[self._wrist_act] = target
+
+    def wrist_target_z(self) -> float:
+        """The approach servo's target: palm-centre height (m); a scalar read."""
+        return float(self._act[self._wrist_z_act])
 
     def wrist_position(self) -> NDArray[np.float64]:
         """(4,) the wrist joints: x, y, z of the palm centre (m), yaw (rad)."""
@@ -359,31 +376,58 @@ class Physics:
             (m), then every object's position (m) with NaN for objects that do not
             touch the hand, so that they never count as moving.
         """
-        out = self._sample
-        h = len(self._hand_rot_qpos)
-        np.take(self._qpos, self._hand_rot_qpos, out=out[:h])
-        out[h : h + 3] = self._xpos[self._palm]
-        if self.n_objects:
-            np.take(self._xpos, self._obj_body, axis=0, out=self._sample_obj)
-            d = self._d
-            if d.ncon:
-                self._touching_into(self._flags)
-                self._sample_obj[~self._flags[: self.n_objects, 1]] = np.nan
-            else:
-                self._sample_obj[:] = np.nan
-        return out.copy()
+        h = self.n_hand_angles
+        out = np.empty(h + 3 * len(self._xyz_bodies))
+        xyz = out[h:].reshape(-1, 3)
+        touch = np.empty(len(self._touch_init), bool)
+        self.settle_fill(out[:h], xyz, touch)
+        xyz[~touch[: len(xyz)]] = np.nan
+        return out
 
-    def _touching_into(self, flags: NDArray[np.bool_]) -> None:
-        """Fill ``flags`` (n + 1, 3): [object, kind of the other geom] is in contact."""
+    def settle_fill(
+        self, angles: NDArray[np.float64], xyz: NDArray[np.float64], touch: NDArray[np.bool_]
+    ) -> None:
+        """:meth:`settle_sample` into preallocated arrays, without the NaNs: the lean
+        per-chunk read of the settle detector (``simplehands.sim.settle.ChunkSpeeds``).
+
+        Parameters
+        ----------
+        angles : (h,) float
+            Receives the hand's hinges, rad.
+        xyz : (n + 1, 3) float
+            Receives the palm origin, then every object's position, m.
+        touch : (n + 2,) bool
+            Receives True for the palm (entry 0) and for each object touching the
+            hand (entry 1 + k); the last entry is scratch.
+        """
+        # mode="clip" (the indices are valid): with the default "raise", numpy
+        # buffers ``out`` and costs several times more.
+        np.take(self._qpos, self._hand_rot_qpos, out=angles, mode="clip")
+        np.take(self._xpos, self._xyz_bodies, axis=0, out=xyz, mode="clip")
+        np.copyto(touch, self._touch_init)
         d = self._d
-        geom = d.contact.geom[: d.ncon]
-        flags[:] = False
-        flags[self._geom_obj[geom], self._geom_kind[geom[:, ::-1]]] = True
+        if d.ncon:
+            geom = d.contact.geom
+            touch[self._touch_pair[geom[:, 0], geom[:, 1]]] = True
+
+    def settle_probe(self) -> ChunkSpeeds:
+        """The settle detector's speeds over chunks, first sample taken now (one
+        probe per physics: its buffers are made once)."""
+        if self._probe is None:
+            self._probe = ChunkSpeeds(self.n_hand_angles, self.n_objects, self.settle_fill)
+        else:
+            self._probe.sample()
+        return self._probe
 
     @property
     def n_hand_angles(self) -> int:
         """How many leading entries of :meth:`settle_sample` are angles."""
         return len(self._hand_rot_qpos)
+
+    def warned(self) -> bool:
+        """Whether MuJoCo raised any warning since the reset (the per-chunk fast test
+        before :meth:`divergence`)."""
+        return bool(np.count_nonzero(self._warn))
 
     def divergence(self) -> str:
         """Why the state is broken ('' if it is not): a MuJoCo warning or NaN."""
@@ -410,7 +454,7 @@ class Physics:
         """Whether any contact interpenetrates deeper than ``tol`` (m) now: the
         per-chunk test, without a reduction (:meth:`penetration` gives the depth)."""
         d = self._d
-        return bool(d.ncon) and bool(np.count_nonzero(d.contact.dist[: d.ncon] < -tol))
+        return bool(d.ncon) and bool(np.count_nonzero(d.contact.dist < -tol))
 
     def any_warning(self) -> bool:
         """True if MuJoCo has raised any warning since the reset."""

@@ -59,26 +59,32 @@ class Runner:
 
     def chunk(self) -> None:
         """Step one chunk; raise :class:`Diverged` if the state went bad."""
+        ph = self.physics
         if self.trace is not None:
-            self.trace.append(self.physics.get_state())
-        self.physics.step(self.chunk_steps)
+            self.trace.append(ph.get_state())
+        ph.step(self.chunk_steps)
         self.steps += self.chunk_steps
-        why = self.physics.divergence()
-        if why:
-            raise Diverged(why)
+        if ph.warned():  # one C call decides almost every chunk
+            why = ph.divergence()
+            if why:
+                raise Diverged(why)
         # Interpenetration must persist over two chunks: a convex-convex contact
         # (cylinder on cylinder) can report one deep sample that the next step resolves.
-        self._deep = self._deep + 1 if self.physics.penetrates(self.penetration_tol) else 0
-        if self._deep >= PERSIST_CHUNKS:
-            depth = self.physics.penetration()
-            raise Diverged(f"interpenetration {depth:.4f} m > {self.penetration_tol:g} m")
+        if ph.penetrates(self.penetration_tol):
+            self._deep += 1
+            if self._deep >= PERSIST_CHUNKS:
+                depth = ph.penetration()
+                raise Diverged(f"interpenetration {depth:.4f} m > {self.penetration_tol:g} m")
+        else:
+            self._deep = 0
         if self.recorder is not None:
-            self.recorder(self.physics)
+            self.recorder(ph)
 
     def run_for(self, duration: float) -> None:
         """Step for ``duration`` seconds (rounded up to whole chunks)."""
-        end = self.physics.time + duration - 1e-9
-        while self.physics.time < end:
+        ph = self.physics
+        end = ph.time + duration - 1e-9
+        while ph.time < end:
             self.chunk()
 
     def run_until(self, done: Callable[[], bool], limit: float) -> bool:
@@ -89,8 +95,9 @@ class Runner:
         bool
             Whether ``done()`` became true.
         """
-        end = self.physics.time + limit - 1e-9
-        while self.physics.time < end:
+        ph = self.physics
+        end = ph.time + limit - 1e-9
+        while ph.time < end:
             self.chunk()
             if done():
                 return True

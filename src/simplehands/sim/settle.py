@@ -14,9 +14,17 @@ The detector is sampled once per control chunk; it never looks at MuJoCo itself.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import numpy as np
+from numpy.typing import NDArray
+
 from simplehands.errors import ParameterError, check_positive
+
+#: ``fill(angles, xyz, touch)``: writes a settle sample (``Physics.settle_fill``).
+SampleFill = Callable[[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]], None]
 
 
 @dataclass(frozen=True, slots=True)
@@ -106,3 +114,77 @@ class SettleDetector:
     def timed_out(self, time: float) -> bool:
         """True once the window has been open for longer than the timeout."""
         return time - self.start > self.criteria.timeout
+
+
+class ChunkSpeeds:
+    """Mean speeds over a chunk from two settle samples, in preallocated arrays.
+
+    Speeds are displacements between two samples divided by the time between them:
+    mean speeds, which frictional stick-slip chatter (instantaneous spikes of 0.1
+    rad/s while the encoders creep by microradians) does not keep above the
+    thresholds. An object counts only if it touches the hand at both samples. The
+    two samples alternate between two buffers, so that a control chunk costs a few
+    numpy calls on small arrays and allocates nothing (the lean loop of issue 14).
+
+    Parameters
+    ----------
+    n_angles, n_objects : int
+        Hinges of the hand and objects of the scene.
+    fill : callable
+        ``fill(angles, xyz, touch)`` writes the current sample (``Physics.settle_fill``).
+    """
+
+    __slots__ = ("_abs", "_cur", "_diff", "_fill", "_r2", "_sq", "_touch", "_valid", "_x")
+
+    def __init__(self, n_angles: int, n_objects: int, fill: SampleFill) -> None:
+        self._fill = fill
+        size = n_angles + 3 * (n_objects + 1)
+        self._x = (np.empty(size), np.empty(size))
+        self._touch = (np.empty(n_objects + 2, bool), np.empty(n_objects + 2, bool))
+        self._diff = np.empty(size)
+        self._abs = self._diff[:n_angles].copy()
+        self._sq = np.empty((n_objects + 1, 3))
+        self._r2 = np.empty(n_objects + 1)
+        self._valid = np.empty(n_objects + 1, bool)
+        self._cur = 0
+        self.sample()
+
+    def sample(self) -> None:
+        """Take a sample; it becomes the later of the two."""
+        self._cur ^= 1
+        x, n_a = self._x[self._cur], len(self._abs)
+        self._fill(x[:n_a], x[n_a:].reshape(-1, 3), self._touch[self._cur])
+
+    def speeds(self, dt: float, joint_still: float) -> tuple[float, float, float]:
+        """Sample, and the largest speeds since the previous sample.
+
+        Parameters
+        ----------
+        dt : float, s
+            Time since the previous sample.
+        joint_still : float, rad/s
+            Above this joint speed the linear speeds are not computed (``inf``): a
+            moving hand has not settled, whatever the objects do.
+
+        Returns
+        -------
+        joint, linear, hand_linear : float
+            The largest hinge speed (rad/s), the largest of the palm's and the
+            touching objects' speeds, and the palm's (m/s).
+        """
+        self.sample()
+        new, n_a = self._cur, len(self._abs)
+        diff = self._diff
+        np.subtract(self._x[new], self._x[new ^ 1], out=diff)
+        np.abs(diff[:n_a], out=self._abs)
+        joint = float(self._abs.max()) / dt
+        if joint > joint_still:
+            return joint, math.inf, math.inf
+        sq, r2, valid = self._sq, self._r2, self._valid
+        step = diff[n_a:].reshape(-1, 3)
+        np.multiply(step, step, out=sq)
+        sq.sum(axis=1, out=r2)  # row 0: the palm, then the objects
+        n1 = len(r2)
+        np.logical_and(self._touch[new][:n1], self._touch[new ^ 1][:n1], out=valid)
+        np.multiply(r2, valid, out=r2)
+        return joint, math.sqrt(float(r2.max())) / dt, math.sqrt(float(r2[0])) / dt

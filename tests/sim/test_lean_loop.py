@@ -1,0 +1,57 @@
+"""The lean per-chunk reads (issue 14) give what the plain reads give."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from simplehands.geometry import parse_object_counts
+from simplehands.hands.simple_hand import bin_hand
+from simplehands.sim import BIN_FRICTION, SceneSpec, bin_episode, physics_for
+from simplehands.sim.episode import reach
+from simplehands.sim.prep import drop_objects
+from simplehands.sim.runner import Runner
+
+SCENE = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:6"), friction=BIN_FRICTION)
+
+
+def _reference_speeds(x0: np.ndarray, x1: np.ndarray, h: int, dt: float) -> tuple[float, ...]:
+    """The settle speeds as the episode computed them before the lean loop."""
+    step = x1 - x0
+    joint = float(np.abs(step[:h]).max(initial=0.0)) / dt
+    r2 = np.fmax(step[h:] * step[h:], 0.0).reshape(-1, 3).sum(axis=1)
+    return joint, math.sqrt(float(r2.max())) / dt, math.sqrt(float(r2[0])) / dt
+
+
+def test_the_settle_probe_matches_the_nan_masked_samples_exactly() -> None:
+    hand, ep = bin_hand(), bin_episode()
+    ph = physics_for(hand, SCENE)
+    runner = Runner(ph)
+    drop_objects(runner, rng=np.random.default_rng(3), settle_time=0.4)
+    reach(runner, ep, xy=(0.0, 0.0))  # the palm now presses on the pile
+    ph.start_close()
+    probe = ph.settle_probe()
+    h, compared, touching = ph.n_hand_angles, 0, 0
+    x0 = ph.settle_sample()
+    for _ in range(30):
+        runner.chunk()
+        x1 = ph.settle_sample()
+        touch, _ = ph.contacts()
+        # NaN exactly where an object does not touch the hand.
+        assert np.array_equal(np.isnan(x1[h + 3 :].reshape(-1, 3)).all(axis=1), ~touch)
+        touching += int(touch.sum())
+        got = probe.speeds(runner.chunk_time, math.inf)  # inf: always the full test
+        assert got == _reference_speeds(x0, x1, h, runner.chunk_time)
+        x0, compared = x1, compared + 1
+    assert compared == 30 and touching > 0  # the objects' part of the test was used
+
+
+def test_a_fast_joint_skips_the_object_speeds() -> None:
+    ph = physics_for(bin_hand(), SCENE)
+    runner = Runner(ph)
+    probe = ph.settle_probe()
+    ph.start_close()
+    runner.chunk()
+    joint, linear, hand = probe.speeds(runner.chunk_time, 1e-6)
+    assert joint > 1e-6 and linear == hand == math.inf
