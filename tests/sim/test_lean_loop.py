@@ -55,3 +55,37 @@ def test_a_fast_joint_skips_the_object_speeds() -> None:
     runner.chunk()
     joint, linear, hand = probe.speeds(runner.chunk_time, 1e-6)
     assert joint > 1e-6 and linear == hand == math.inf
+
+
+def _reference_spot(rng, half, br, placed):  # type: ignore[no-untyped-def]
+    """The drop spot as it was drawn before issue 14: one try at a time."""
+    from simplehands.sim.prep import DROP_GAP
+
+    for attempt in range(1000):
+        xy = rng.uniform(-half, half, size=2)
+        z = br + DROP_GAP + (attempt // 50) * (br + DROP_GAP)
+        p = np.array([xy[0], xy[1], z])
+        if all(np.linalg.norm(p - q) >= br + rq + DROP_GAP for q, rq in placed):
+            break
+    return p
+
+
+def test_batched_drop_tries_pick_the_same_spots_and_leave_the_rng_alike() -> None:
+    from simplehands.sim.prep import _drop_spot
+
+    layers = 0
+    for seed in range(40):
+        a, b = np.random.default_rng(seed), np.random.default_rng(seed)
+        placed: list[tuple[np.ndarray, float]] = []
+        for _ in range(14):  # more than fit in one layer of a 5 cm half-width bin
+            br = float(a.uniform(0.012, 0.03))
+            assert br == float(b.uniform(0.012, 0.03))
+            got, ref = (
+                _drop_spot(a, 0.05 - br, br, placed),
+                _reference_spot(b, 0.05 - br, br, placed),
+            )
+            assert np.array_equal(got, ref)
+            layers += int(ref[2] > br + 0.006)
+            placed.append((ref, br))
+        assert a.random() == b.random()  # the generator ends in the same state
+    assert layers > 0  # higher layers (many rejected tries) were exercised

@@ -51,19 +51,43 @@ def drop_objects(runner: Runner, *, rng: np.random.Generator, settle_time: float
         objs = ()
     for k, obj in enumerate(objs):
         br = float(obj.bounding_radius)
-        half = max(w - br, 0.0)
-        z_floor = br + DROP_GAP
-        for attempt in range(1000):
-            xy = rng.uniform(-half, half, size=2)
-            z = z_floor + (attempt // 50) * (br + DROP_GAP)  # climb a layer every 50 tries
-            p = np.array([xy[0], xy[1], z])
-            if all(np.linalg.norm(p - q) >= br + rq + DROP_GAP for q, rq in placed):
-                break
+        p = _drop_spot(rng, max(w - br, 0.0), br, placed)
         placed.append((p, br))
         ph.set_object_pose(k, p, random_quaternion(rng))
     ph.forward()
     runner.run_for(settle_time)
     hover_over_pile(runner)
+
+
+def _drop_spot(
+    rng: np.random.Generator, half: float, br: float, placed: list[tuple[np.ndarray, float]]
+) -> np.ndarray:
+    """Where an object of bounding radius ``br`` drops from: up to 50 uniform tries
+    per layer over the bin (``half`` from its centre), 20 layers, the first one whose
+    bounding sphere keeps ``DROP_GAP`` from every placed one (the last try if none).
+
+    The 50 tries of a layer are drawn and tested at once; the generator is then put
+    back and advanced by exactly the tries used, so it ends where one-at-a-time tries
+    would leave it. Only a distance within 1e-9 (relative) of its limit, where two
+    ways of rounding could disagree, is decided by the per-pair test
+    ``norm(p - q) >= br + rq + DROP_GAP``.
+    """
+    centres = np.array([q for q, _ in placed]).reshape(-1, 3)
+    lim2 = np.square(np.array([rq for _, rq in placed]) + (br + DROP_GAP))
+    for layer in range(20):
+        z = br + DROP_GAP + layer * (br + DROP_GAP)  # climb a layer every 50 tries
+        saved = rng.bit_generator.state
+        xy = rng.uniform(-half, half, size=(50, 2))
+        tries = np.column_stack([xy, np.full(50, z)])
+        d2 = np.square(tries[:, None, :] - centres[None, :, :]).sum(axis=2)
+        apart = np.all(d2 >= lim2 * (1.0 + 1e-9), axis=1)
+        for i in np.flatnonzero(~np.any(d2 < lim2 * (1.0 - 1e-9), axis=1)):
+            p = tries[i]
+            if apart[i] or all(np.linalg.norm(p - q) >= br + rq + DROP_GAP for q, rq in placed):
+                rng.bit_generator.state = saved
+                rng.uniform(-half, half, size=(i + 1, 2))  # the tries used, no more
+                return np.array([xy[i, 0], xy[i, 1], z])
+    return np.array([xy[-1, 0], xy[-1, 1], z])
 
 
 def hover_height(runner: Runner) -> float:
