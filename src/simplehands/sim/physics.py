@@ -131,6 +131,8 @@ class Physics:
         self._touch_init = np.zeros(n_o + 2, bool)
         self._touch_init[0] = True  # the palm always counts
         self._start: tuple[SceneSpec | None, Any] = (None, None)
+        three = hand.coupling == "three-spring"  # no shaft joint
+        self._shaft_q = -1 if three else int(m.jnt_qposadr[m.joint(SHAFT_JOINT).id])
         self._probe: ChunkSpeeds | None = None
         self.reset()
 
@@ -333,10 +335,9 @@ class Physics:
 
     def actuator_angle(self) -> float:
         """The actuator coordinate (the motor shaft), rad; NaN for ``three-spring``."""
-        m = self._m
-        if self.hand.coupling == "three-spring":
+        if self._shaft_q < 0:
             return float("nan")
-        return float(self._d.qpos[m.jnt_qposadr[m.joint(SHAFT_JOINT).id]])
+        return float(self._qpos[self._shaft_q])
 
     def wrist_load(self) -> float:
         """Upward force of the approach (z) servo, N: what a wrist force sensor reads.
