@@ -57,7 +57,9 @@ def test_a_fast_joint_skips_the_object_speeds() -> None:
     assert joint > 1e-6 and linear == hand == math.inf
 
 
-def _reference_spot(rng, half, br, placed):  # type: ignore[no-untyped-def]
+def _reference_spot(
+    rng: np.random.Generator, half: float, br: float, placed: list[tuple[np.ndarray, float]]
+) -> np.ndarray:
     """The drop spot as it was drawn before issue 14: one try at a time."""
     from simplehands.sim.prep import DROP_GAP
 
