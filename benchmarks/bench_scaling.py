@@ -13,7 +13,7 @@ before and after. The speed-up is the ratio of the median wall times; ``cpu_effi
 the ratio means something only when the load stays under the core count, so the JSON
 says whether it did (``quiet``). Before the builds, the pool's start-up is timed: a
 pool of 2 spawned workers, from the call to the first result of a job that imports the
-table code.
+table code, in a fresh interpreter.
 
 Sizes: a row of the plain strategy costs about half a shake+sweep row (mean steps
 2,250 against 4,000, ``docs/guide/performance.md``), so ``--samples 1000 --strategy
@@ -31,6 +31,8 @@ import os
 import platform
 import resource
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -70,6 +72,23 @@ def pool_startup(workers: int = 2) -> dict[str, float]:
         out[f"{name}_first_result_s"] = marks[0] - t0
         out[f"{name}_worker_cpu_s"] = (_cpu()[1] - kids0) / workers
     return out
+
+
+def pool_startup_fresh(workers: int = 2) -> dict[str, float]:
+    """:func:`pool_startup` from a fresh interpreter with no main module to re-import
+    (spawned workers import the parent's ``__main__``: this script would add its own
+    imports to every worker's start-up, which a table build does not pay)."""
+    code = (
+        "import json, sys; sys.path.insert(0, sys.argv[1]); "
+        "from bench_scaling import pool_startup; "
+        f"print(json.dumps(pool_startup({workers})))"
+    )
+    here = str(Path(__file__).resolve().parent)
+    out = subprocess.run(
+        [sys.executable, "-c", code, here], capture_output=True, text=True, check=True
+    )
+    result: dict[str, float] = json.loads(out.stdout.strip().splitlines()[-1])
+    return result
 
 
 def build(samples: int, strategy: str, workers: int) -> dict[str, Any]:
@@ -112,7 +131,7 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     t_start = time.perf_counter()
-    startup = pool_startup(2)
+    startup = pool_startup_fresh(2)
     print(json.dumps({"pool_startup": startup}), flush=True)
     runs = []
     for _ in range(args.repeats):
