@@ -2,7 +2,8 @@
 
 Callers get names and a few verbs (reset, place objects, command the wrist and the
 closing actuator, step, read encoders and poses); ``MjData`` never leaves this module
-(the renderer asks for :meth:`Physics._handles`). Compiled models are cached by their
+and its base class of readings (:mod:`simplehands.sim.readings`); the renderer asks
+for :meth:`Physics._handles`. Compiled models are cached by their
 XML text, so a batch of episodes on one (hand, scene) compiles once.
 """
 
@@ -17,7 +18,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from simplehands.errors import ParameterError, SimpleHandsError
-from simplehands.geometry.rotations import quat_multiply
 from simplehands.hands.mjcf import (
     PALM_BODY,
     SHAFT_JOINT,
@@ -26,7 +26,9 @@ from simplehands.hands.mjcf import (
     close_target,
 )
 from simplehands.hands.simple_hand import SimpleHandSpec
+from simplehands.sim.readings import Readings
 from simplehands.sim.scene import SceneLayout, SceneSpec, initial_state, scene_mjcf
+from simplehands.sim.settle import ChunkSpeeds
 
 #: MuJoCo warnings that mean the step went wrong (the others are informational).
 _BAD_WARNINGS = (
@@ -49,7 +51,7 @@ def compile_model(xml: str) -> mujoco.MjModel:
         raise SimpleHandsError(f"the model does not compile: {first}") from None
 
 
-class Physics:
+class Physics(Readings):
     """A scene's model and one simulation state, addressed by name.
 
     Parameters
@@ -116,11 +118,23 @@ class Physics:
         self._warn = d.warning.number
         self._bad_mask = np.zeros(len(self._warn), bool)
         self._bad_mask[self._bad_warnings] = True
-        self._qpos, self._qvel, self._xpos = d.qpos, d.qvel, d.xpos
-        n_h, n_o = len(self._hand_rot_qpos), len(self._obj_body)
-        self._sample = np.empty(n_h + 3 + 3 * n_o)
-        self._sample_obj = self._sample[n_h + 3 :].reshape(n_o, 3)
+        self._qpos, self._qvel, self._xpos, self._act = d.qpos, d.qvel, d.xpos, d.act
+        self._wrist_z_act = int(self._wrist_act[2])
+        n_o = len(self._obj_body)
         self._flags = np.zeros((n_o + 1, 3), bool)
+        # The settle sample in two reads: the hinges from qpos, and the palm with every
+        # object from xpos (one ``take``); ``_touch_pair[g1, g2]`` is 1 + the index of
+        # the object a contact of geoms g1 and g2 puts against the hand, else n + 1 (a
+        # spare slot), so that one fancy index marks every touching object.
+        self._xyz_bodies = np.concatenate([[self._palm], self._obj_body]).astype(np.intp)
+        hand_obj = np.where(self._is_hand_geom[:, None], self._geom_obj[None, :] + 1, n_o + 1)
+        self._touch_pair = np.minimum(hand_obj, hand_obj.T).astype(np.intp)
+        self._touch_init = np.zeros(n_o + 2, bool)
+        self._touch_init[0] = True  # the palm always counts
+        self._start: tuple[SceneSpec | None, Any] = (None, None)
+        three = hand.coupling == "three-spring"  # no shaft joint
+        self._shaft_q = -1 if three else int(m.jnt_qposadr[m.joint(SHAFT_JOINT).id])
+        self._probe: ChunkSpeeds | None = None
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -128,7 +142,9 @@ class Physics:
         """Back to the scene's start: hand open at its start height, objects placed."""
         m, d = self._m, self._d
         mujoco.mj_resetData(m, d)
-        palm_z, poses = initial_state(self.hand, self.scene)
+        if self._start[0] is not self.scene:  # a batch resets to one scene's start
+            self._start = (self.scene, initial_state(self.hand, self.scene))
+        palm_z, poses = self._start[1]
         d.qpos[self._wrist_q[2]] = palm_z
         d.act[self._wrist_act[2]] = palm_z
         for k, pose in enumerate(poses):
@@ -204,6 +220,10 @@ class Physics:
         """Move the wrist servos' targets (x, y, z of the palm centre, yaw)."""
         self._d.act[self._wrist_act] = target
 
+    def wrist_target_z(self) -> float:
+        """The approach servo's target: palm-centre height (m); a scalar read."""
+        return float(self._act[self._wrist_z_act])
+
     def wrist_position(self) -> NDArray[np.float64]:
         """(4,) the wrist joints: x, y, z of the palm centre (m), yaw (rad)."""
         return np.array(self._d.qpos[self._wrist_q])
@@ -257,133 +277,10 @@ class Physics:
             return
         self._d.mocap_pos[self._bin_mocap, :2] = xy
 
-    # -------------------------------------------------------------- readings
-    def joint_angles(self) -> NDArray[np.float64]:
-        """(N,) finger angles, rad (exact, before the encoder model)."""
-        return np.array(self._d.sensordata[self._encoder_adr])
-
-    def encoders(self, *, rng: np.random.Generator | None = None) -> NDArray[np.float64]:
-        """(N,) encoder readings, rad: noise (needs ``rng``) then quantization."""
-        theta = self.joint_angles()
-        if self.hand.encoder_noise > 0.0:
-            if rng is None:
-                raise SimpleHandsError("encoder noise needs an rng")
-            theta = theta + rng.normal(0.0, self.hand.encoder_noise, size=theta.shape)
-        res = self.hand.encoder_resolution
-        if res > 0.0:
-            theta = np.round(theta / res) * res
-        return np.asarray(theta)
-
-    def palm_pose(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Hand frame in the world: position (3,) m and quaternion (4,) wxyz."""
-        return np.array(self._d.xpos[self._palm]), np.array(self._d.xquat[self._palm])
-
-    def object_positions(self) -> NDArray[np.float64]:
-        """(n, 3) object frame origins in the world, m."""
-        return np.array(self._d.xpos[self._obj_body])
-
-    def object_poses_in_hand(self) -> NDArray[np.float64]:
-        """(n, 7) ``X_HO`` as [x, y, z, qw, qx, qy, qz] (hand frame, m)."""
-        p_wh, q_wh = self.palm_pose()
-        r_wh = np.array(self._d.xmat[self._palm]).reshape(3, 3)
-        p_wo = self.object_positions()
-        q_wo = np.array(self._d.xquat[self._obj_body])
-        p_ho = (p_wo - p_wh) @ r_wh  # R_WH^T (p_WO - p_WH), row-wise
-        q_hw = q_wh * np.array([1.0, -1.0, -1.0, -1.0])
-        q_ho = quat_multiply(np.broadcast_to(q_hw, q_wo.shape), q_wo)
-        q_ho *= np.where(q_ho[:, :1] < 0.0, -1.0, 1.0)  # a canonical sign: qw >= 0
-        return np.concatenate([p_ho, q_ho], axis=1)
-
-    def contacts(self) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
-        """Which objects touch the hand, and which touch the floor or bin.
-
-        Returns
-        -------
-        touch_hand, touch_floor : (n,) bool
-        """
-        d = self._d
-        n = self.n_objects
-        if d.ncon == 0 or n == 0:
-            return np.zeros(n, bool), np.zeros(n, bool)
-        # Few numpy calls on small arrays: this runs once per control chunk.
-        geom = d.contact.geom[: d.ncon]
-        obj = self._geom_obj[geom]  # (k, 2) object index or n
-        other = self._geom_kind[geom[:, ::-1]]  # (k, 2) what the other geom is
-        flags = self._flags
-        flags[:] = False
-        flags[obj, other] = True
-        return flags[:n, 1].copy(), flags[:n, 2].copy()
-
-    def actuator_angle(self) -> float:
-        """The actuator coordinate (the motor shaft), rad; NaN for ``three-spring``."""
-        m = self._m
-        if self.hand.coupling == "three-spring":
-            return float("nan")
-        return float(self._d.qpos[m.jnt_qposadr[m.joint(SHAFT_JOINT).id]])
-
-    def wrist_load(self) -> float:
-        """Upward force of the approach (z) servo, N: what a wrist force sensor reads.
-
-        The wrist and the hand float at gravity compensation (hands/mjcf.py), so at
-        rest this is the weight of whatever the hand carries (minus any support from
-        below): about m g per held part once the withdraw has settled.
-        """
-        return float(self._d.actuator_force[self._wrist_act[2]])
-
-    def hand_object_contacts(self) -> NDArray[np.float64]:
-        """(k, 3) hand-object contact points in the hand frame, m."""
-        d = self._d
-        if d.ncon == 0:
-            return np.zeros((0, 3))
-        geom = d.contact.geom[: d.ncon]
-        n = self.n_objects
-        obj = self._geom_obj[geom] < n
-        hand = self._is_hand_geom[geom]
-        pick = (obj[:, 0] & hand[:, 1]) | (obj[:, 1] & hand[:, 0])
-        p_wh, _ = self.palm_pose()
-        r_wh = np.array(self._d.xmat[self._palm]).reshape(3, 3)
-        return np.asarray((d.contact.pos[: d.ncon][pick] - p_wh) @ r_wh)
-
-    def hand_in_contact(self) -> bool:
-        """Any hand geom touches anything (objects, table, bin)."""
-        d = self._d
-        return bool(d.ncon) and bool(np.count_nonzero(self._is_hand_geom[d.contact.geom[: d.ncon]]))
-
-    def settle_sample(self) -> NDArray[np.float64]:
-        """Coordinates the settle detector differentiates over a chunk.
-
-        Returns
-        -------
-        (h + 3 + 3 n,) float
-            Every hinge of the hand (fingers, shaft, wrist yaw; rad), the palm origin
-            (m), then every object's position (m) with NaN for objects that do not
-            touch the hand, so that they never count as moving.
-        """
-        out = self._sample
-        h = len(self._hand_rot_qpos)
-        np.take(self._qpos, self._hand_rot_qpos, out=out[:h])
-        out[h : h + 3] = self._xpos[self._palm]
-        if self.n_objects:
-            np.take(self._xpos, self._obj_body, axis=0, out=self._sample_obj)
-            d = self._d
-            if d.ncon:
-                self._touching_into(self._flags)
-                self._sample_obj[~self._flags[: self.n_objects, 1]] = np.nan
-            else:
-                self._sample_obj[:] = np.nan
-        return out.copy()
-
-    def _touching_into(self, flags: NDArray[np.bool_]) -> None:
-        """Fill ``flags`` (n + 1, 3): [object, kind of the other geom] is in contact."""
-        d = self._d
-        geom = d.contact.geom[: d.ncon]
-        flags[:] = False
-        flags[self._geom_obj[geom], self._geom_kind[geom[:, ::-1]]] = True
-
-    @property
-    def n_hand_angles(self) -> int:
-        """How many leading entries of :meth:`settle_sample` are angles."""
-        return len(self._hand_rot_qpos)
+    def warned(self) -> bool:
+        """Whether MuJoCo raised any warning since the reset (the per-chunk fast test
+        before :meth:`divergence`)."""
+        return bool(np.count_nonzero(self._warn))
 
     def divergence(self) -> str:
         """Why the state is broken ('' if it is not): a MuJoCo warning or NaN."""
@@ -410,7 +307,7 @@ class Physics:
         """Whether any contact interpenetrates deeper than ``tol`` (m) now: the
         per-chunk test, without a reduction (:meth:`penetration` gives the depth)."""
         d = self._d
-        return bool(d.ncon) and bool(np.count_nonzero(d.contact.dist[: d.ncon] < -tol))
+        return bool(d.ncon) and bool(np.count_nonzero(d.contact.dist < -tol))
 
     def any_warning(self) -> bool:
         """True if MuJoCo has raised any warning since the reset."""
