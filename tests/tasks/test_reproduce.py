@@ -29,7 +29,7 @@ import numpy as np
 import pytest
 
 from simplehands.plots.sensor_space import plot_data, sensor_space_html
-from simplehands.tasks.reproduce import NOT_REPRODUCED, SECTION2, page, reproduce_paper
+from simplehands.tasks.reproduce import NOT_REPRODUCED, SECTION2, SECTION3, page, reproduce_paper
 
 #: A unit, or what a dimensionless quantity counts, in parentheses or brackets.
 UNIT = re.compile(r"[(\[].+[)\]]")
@@ -205,6 +205,8 @@ def test_the_pipeline_page_shows_every_item_and_nothing_is_broken(
 
     def checked_savefig(fig: Figure, fname: Any, *args: Any, **kw: Any) -> None:
         for ax in fig.axes:
+            if not ax.axison:  # a picture panel (a rendered snapshot): no axes drawn
+                continue
             names = [ax.get_xlabel(), ax.get_ylabel()]
             names += [ax.get_zlabel()] if hasattr(ax, "get_zlabel") else []
             labels.extend((str(fname), n) for n in names if n or ax.get_label() != "<colorbar>")
@@ -213,21 +215,27 @@ def test_the_pipeline_page_shows_every_item_and_nothing_is_broken(
     monkeypatch.setattr(Figure, "savefig", checked_savefig)
     out = tmp_path / "repro"
     summary = reproduce_paper(
-        out, quick=True, workers=0, cache=tmp_path / "cache", progress=False, campaign=TINY
+        out,
+        quick=True,
+        workers=0,
+        cache=tmp_path / "cache",
+        progress=False,
+        campaign=TINY,
+        section3_samples=12,
     )
     # Figs. 4-9 and the bin report's figures (workers=0: all drawn in this process).
     assert len({f for f, _ in labels}) >= len(FIGURES) + 2
     unitless = [(Path(f).name, n) for f, n in labels if not UNIT.search(n)]
     assert unitless == [], f"every axis label names its unit: {sorted(set(unitless))}"
     text = (out / "index.html").read_text(encoding="utf-8")
-    for item in SECTION2.values():
+    for item in [*SECTION2.values(), *SECTION3.values()]:
         assert item.name in text
     for fig, _ in NOT_REPRODUCED:
         assert fig in text
     assert "close to 50%" in text
     parser = _Refs()
     parser.feed(text)
-    assert [Path(src).stem for src in parser.images] == FIGURES
+    assert [Path(src).stem for src in parser.images] == [*FIGURES, "fig10", "fig11", "fig12"]
     for src in parser.images:
         img = mpimg.imread(out / src)
         assert img.shape[0] > 100 and img.shape[1] > 100
@@ -239,7 +247,9 @@ def test_the_pipeline_page_shows_every_item_and_nothing_is_broken(
         assert 0.0 <= r["success_per_attempt"] <= 1.0
     # Every stage is timed, the four campaigns and the Section 2 figures among them.
     stages = [st["stage"] for st in saved["stages"]]
-    assert stages[0].startswith("Section 2") and len(stages) == 6
+    assert stages[0].startswith("Section 2") and stages[1].startswith("Section 3")
+    assert len(stages) == 7
+    assert saved["section3"]["samples"] == 12 and "shrink" in saved["section3"]["fig11"]
     assert all(st["cpu_s"] >= 0.0 and st["wall_s"] >= 0.0 for st in saved["stages"])
     # Every attempt that did not diverge is a point of the sensor-space plot.
     attempts = sum(len(t["dimensions"][0]["values"]) for t in plot_data(text))

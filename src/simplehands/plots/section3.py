@@ -152,6 +152,7 @@ def plot_fig12(
     names = list(errors)
     if names:
         ax.boxplot([errors[k] for k in names], tick_labels=names)
+    ax.set_xlabel("resting pose of the mug (class)")
     ax.set_ylabel("position error of the predicted pose (mm)")
     ax.set_title("left: refined table vs dynamic grasps")
     for k, (title, a, b) in enumerate(outlines):
@@ -163,5 +164,6 @@ def plot_fig12(
         axp.set_aspect("equal")
         axp.set_title(title, fontsize=8)
         axp.set_xlabel("hand x (mm)")
+        axp.set_ylabel("hand y (mm)")
     fig.tight_layout()
     return fig

@@ -7,12 +7,14 @@ depart from the paper side by side:
 - Figs. 4-9 (Section 2), through :func:`simplehands.tasks.section2.reproduce_all`;
 - the bin-picking experiment of Sec. 1.1 (Figs. 2-3 and the "close to 50%" claim):
   the paper's four strategies on the same bins, through
-  :func:`simplehands.tasks.binpick.run_comparison`, with its report.
+  :func:`simplehands.tasks.binpick.run_campaign`, with its report;
+- Figs. 10-12 (Section 3: the Barrett hand and the mug, in simulation), through
+  :func:`simplehands.tasks.section3.reproduce`.
 
 ``quick`` uses a small campaign (20 trials a strategy, a 300-grasp training table),
 which takes minutes; without it the campaign is the measured one of the bin-picking
-guide (200 trials, a 4800-grasp table: about half an hour on 2 cores). Figs. 1, 10,
-11 (for the Barrett hand and mug), 12 are not reproduced; the page says why.
+guide (200 trials, a 4800-grasp table: about half an hour on 2 cores). Fig. 1 (a
+photograph) is not reproduced; the page says why.
 """
 
 from __future__ import annotations
@@ -93,20 +95,44 @@ BINPICK = Item(
     "localizer, per attempt.",
 )
 
-NOT_REPRODUCED = (
-    ("Fig. 1", "a photograph of the pickup tool: nothing to compute."),
-    ("Fig. 10", "a grasp table measured with a real Barrett hand and a mug: needs the hand."),
-    (
-        "Fig. 11",
-        "shown for the simple hand and the 3-4-5 prism (simplehands table plot on a refine "
-        "table), not for the Barrett hand and mug: the project has no Barrett hand model.",
+#: Section 3, in the paper's words; the tables are simulated (the paper's were measured).
+SECTION3: dict[str, Item] = {
+    "fig10": Item(
+        "Fig. 10: a grasp table of the Barrett hand and a mug",
+        "'Three clusters appear in the sensor space ... red points for the upright mug, "
+        "green points for the inverted mug, and blue points for the mug on its side'; "
+        "outliers where 'one finger landed on the handle' or 'capture failed'.",
+        "simplehands table build --hand barrett --object mug --samples 60 --out dyn; "
+        "simplehands localize clusters dyn",
+        "The table is simulated (a dynamic MuJoCo grasp of a generated BH8-280 and a "
+        "parametric mug), not measured; clusters are found without labels (HDBSCAN).",
+        ("fig10",),
     ),
-    (
-        "Fig. 12",
-        "the Barrett hand's pose ambiguity against a real experiment; simplehands localize "
-        "ambiguity computes pose-class ambiguity for our own tables.",
+    "fig11": Item(
+        "Fig. 11: kinematic table and minimum-energy refinement",
+        "'(b) kinematic grasp table clustered in sensor space, (c) clusters shrink and "
+        "collapse after minimum energy refinement'.",
+        "simplehands table build --hand barrett --object mug --generator kinematic "
+        "--out kin; ... --generator refine --out ref",
+        "The refinement energy is ours (docs/derivations/barrett-refine.md): the paper "
+        "does not define it.",
+        ("fig11",),
     ),
-)
+    "fig12": Item(
+        "Fig. 12: pose ambiguity and the predicted pose",
+        "'significant pose ambiguity with the kinematic grasp table ... With refinement, "
+        "some of the unstable grasps were filtered out, resulting in fairly accurate "
+        "pose estimation'.",
+        "simplehands figures --section 3 --samples 60 --out s3",
+        "Dynamic simulation stands in for the paper's real-world experiment.",
+        ("fig12",),
+    ),
+}
+
+NOT_REPRODUCED = (("Fig. 1", "a photograph of the pickup tool: nothing to compute."),)
+
+#: Grasps in each Section 3 table (dynamic, kinematic, refined): quick and full.
+SECTION3_SAMPLES = {True: 60, False: 200}
 
 #: Campaign settings: quick (minutes on 2 cores) and full (the guide's measurement).
 CAMPAIGN = {
@@ -155,6 +181,7 @@ def reproduce_paper(
     cache: str | Path | None = None,
     progress: bool | None = None,
     campaign: dict[str, Any] | None = None,
+    section3_samples: int | None = None,
 ) -> dict[str, Any]:
     """Regenerate the paper's figures and numbers into ``out_dir`` with ``index.html``.
 
@@ -175,17 +202,21 @@ def reproduce_paper(
     campaign : dict, optional
         Overrides of the campaign settings (``trials``, ``attempts``,
         ``table_samples``, ``seed``, ``objects``), for tests.
+    section3_samples : int, optional
+        Grasps in each Section 3 table (default :data:`SECTION3_SAMPLES`).
 
     Returns
     -------
     dict
-        ``section2`` (the numbers behind Figs. 4-9), ``binpick`` (per strategy:
+        ``section2`` (the numbers behind Figs. 4-9), ``section3`` (Figs. 10-12),
+        ``binpick`` (per strategy:
         success per attempt and its 95 % interval), ``stages`` (wall and CPU seconds
         of each stage), ``quick``, ``campaign``.
     """
     from simplehands.tables.executor import cpu_count
     from simplehands.tasks.binpick import CampaignSpec
     from simplehands.tasks.section2 import reproduce_all
+    from simplehands.tasks.section3 import reproduce as reproduce_section3
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -194,6 +225,9 @@ def reproduce_paper(
     t0 = time.perf_counter()
     with clock.stage("Section 2: Figs. 4-9"):
         section2 = reproduce_all(out / "section2", progress=progress, workers=n)
+    s3_samples = SECTION3_SAMPLES[quick] if section3_samples is None else section3_samples
+    with clock.stage(f"Section 3: Figs. 10-12 ({s3_samples} grasps a table)"):
+        section3 = reproduce_section3(out / "section3", samples=s3_samples, workers=n)
     settings = {"objects": "cylinder:10", **CAMPAIGN[quick], **(campaign or {})}
     results = _campaigns(CampaignSpec(**settings), clock, cache, n, progress)
     with clock.stage("bin-picking report and sensor space"):
@@ -203,6 +237,7 @@ def reproduce_paper(
         "campaign": settings,
         "workers": n,
         "section2": section2,
+        "section3": section3,
         "binpick": {name: _numbers_of(res) for name, res in results.items()},
         "stages": clock.stages,
         "wall_s": round(time.perf_counter() - t0, 1),
@@ -332,6 +367,11 @@ def page(summary: dict[str, Any], out: Path, sensor: str = "") -> str:
         "<a href='binpick/report.html'>the campaign's report</a></p>"
     )
     rows.append(_row(BINPICK, measured, []))
+    for key, item in SECTION3.items():
+        images = [
+            f"section3/{f}.png" for f in item.figures if (out / "section3" / f"{f}.png").exists()
+        ]
+        rows.append(_row(item, _numbers(summary.get("section3", {}).get(key, {})), images))
     missing = "".join(
         f"<li><b>{html.escape(f)}</b>: {html.escape(why)}</li>" for f, why in NOT_REPRODUCED
     )
