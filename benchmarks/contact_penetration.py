@@ -37,6 +37,7 @@ import simplehands.sim.objects_mjcf as objects_mod
 import simplehands.sim.scene as scene_mod
 from simplehands.geometry import parse_object_counts
 from simplehands.hands import bin_hand
+from simplehands.hands.registry import resolve_hand
 from simplehands.sim import BIN_FRICTION, SceneSpec, bin_episode, run_grasp
 from simplehands.sim.episode import clear_caches
 from simplehands.sim.physics import Physics
@@ -46,10 +47,22 @@ PHASES = ("drop", "shake", "sweep", "reach", "close", "lift")
 
 #: The hands measured: today's bin design and its three-finger, low-friction variant
 #: (the paper's hand in the bin, issue 12).
-HANDS: dict[str, Callable[[], Any]] = {
-    "bin": lambda: bin_hand(),
-    "three": lambda: bin_hand(n_fingers=3, friction=0.2),
+#: Each gives the hand spec and its episode settings (a named design's own).
+HANDS: dict[str, Callable[[], tuple[Any, dict[str, Any]]]] = {
+    "bin": lambda: (bin_hand(), {}),
+    "three": lambda: (bin_hand(n_fingers=3, friction=0.2), {}),
+    "paper-bin": lambda: (
+        resolve_hand("paper-bin").hand,
+        resolve_hand("paper-bin").episode_overrides(),
+    ),
 }
+#: The contact constants and solver options as shipped, restored between candidates.
+DEFAULTS = {
+    "solref": None,
+    "solimp": hand_mjcf_mod.HAND_SOLIMP,
+    "option": scene_mod.SOLVER_OPTIONS,
+}
+_SOLREF_FN = hand_mjcf_mod.contact_solref
 
 
 class DepthRecorder:
@@ -80,8 +93,13 @@ class DepthRecorder:
                 self.samples[key].append(worst)
 
 
+#: The recorder the wrapped phase functions tell their phase (the latest ``_phased``).
+_CURRENT: list[DepthRecorder] = []
+
+
 def _phased(rec: DepthRecorder) -> None:
-    """Wrap the episode's phase functions so the recorder knows the phase."""
+    """Wrap the episode's phase functions (once) so the recorder knows the phase."""
+    _CURRENT[:] = [rec]
 
     def wrap(name: str, phase: str) -> None:
         fn = getattr(episode_mod, name)
@@ -89,7 +107,7 @@ def _phased(rec: DepthRecorder) -> None:
             return
 
         def inner(*a: Any, **k: Any) -> Any:
-            rec.phase = phase
+            _CURRENT[0].phase = phase
             return fn(*a, **k)
 
         inner._phased = True  # type: ignore[attr-defined]
@@ -114,6 +132,8 @@ def set_contacts(solref: str | None, solimp: str | None) -> None:
     for mod in (hand_mjcf_mod, objects_mod, scene_mod):
         if solref is not None:
             mod.contact_solref = lambda timestep: solref  # type: ignore[attr-defined]
+        else:
+            mod.contact_solref = _SOLREF_FN  # type: ignore[attr-defined]
         if solimp is not None:
             mod.HAND_SOLIMP = solimp  # type: ignore[attr-defined]
     clear_caches()
@@ -123,7 +143,7 @@ def grasps(
     hand_name: str, seeds: range, timestep: float, rec: DepthRecorder | None
 ) -> list[dict[str, Any]]:
     """Shake+sweep grasps of ``cylinder:10``, one per seed: held count and status."""
-    hand = HANDS[hand_name]()
+    hand, settings = HANDS[hand_name]()
     scene = SceneSpec(
         kind="bin",
         objects=parse_object_counts("cylinder:10"),
@@ -132,11 +152,13 @@ def grasps(
     )
     # Keep the control period in seconds when the step changes.
     chunk = max(1, round(20 * 0.002 / timestep))
-    ep = bin_episode(shake=True, sweep=True, chunk_steps=chunk)
+    ep = bin_episode(shake=True, sweep=True, chunk_steps=chunk, **settings)
     rows = []
     for s in seeds:
         out = run_grasp(hand, scene, rng=np.random.default_rng([s, 12]), episode=ep, recorder=rec)
-        rows.append({"seed": s, "held": int(out.held.sum()), "status": out.status})
+        rows.append(
+            {"seed": s, "held": int(out.held.sum()), "status": out.status, "steps": out.steps}
+        )
     return rows
 
 
@@ -174,9 +196,81 @@ def depth_report(rec: DepthRecorder) -> dict[str, Any]:
     return out
 
 
+#: Penetration bounds of issue 12 after the drop (m), per pair class.
+BOUNDS = {"hand-part": 0.0005, "part-part": 0.001, "part-bin": 0.001}
+#: A depth this large is a part passing through, not a soft contact (m).
+PASS_THROUGH = 0.02
+
+
+def parse_candidate(text: str) -> tuple[str, dict[str, str]]:
+    """``NAME:dt=0.002;solref=0.004 1;solimp=...;option=...`` as (name, fields)."""
+    name, _, rest = text.partition(":")
+    fields = dict(kv.split("=", 1) for kv in rest.split(";") if kv)
+    unknown = set(fields) - {"dt", "solref", "solimp", "option"}
+    if unknown:
+        raise SystemExit(f"candidate {name}: unknown keys {sorted(unknown)}")
+    return name, fields
+
+
+def after_drop(rec: DepthRecorder) -> dict[str, Any]:
+    """Deepest and p99 penetration per pair class over every phase after the drop."""
+    out: dict[str, Any] = {}
+    for pair in PAIRS:
+        worst = max(rec.max[(ph, pair)] for ph in PHASES[1:])
+        s = np.concatenate([np.asarray(rec.samples[(ph, pair)]) for ph in PHASES[1:]])
+        p99 = float(np.quantile(s, 0.99)) if len(s) else 0.0
+        out[pair] = {
+            "max_mm": round(1e3 * worst, 3),
+            "p99_mm": round(1e3 * p99, 3),
+            "chunks_over_bound": int((s > BOUNDS[pair]).sum()),
+            "chunks": len(s),
+            "meets_bound": worst <= BOUNDS[pair],
+            "pass_through": worst > PASS_THROUGH,
+        }
+    return out
+
+
+def compare(hand: str, seeds: range, candidates: list[str]) -> dict[str, Any]:
+    """Depth and cost of each candidate on the same seeds, in this one process."""
+    rows_out: dict[str, Any] = {}
+    for text in candidates:
+        name, f = parse_candidate(text)
+        set_contacts(f.get("solref"), f.get("solimp", DEFAULTS["solimp"]))
+        scene_mod.SOLVER_OPTIONS = f.get("option", DEFAULTS["option"])
+        rec = DepthRecorder()
+        _phased(rec)
+        t0 = time.process_time()
+        rows = grasps(hand, seeds, float(f.get("dt", 0.002)), rec)
+        cpu = time.process_time() - t0
+        rows_out[name] = {
+            "fields": f,
+            "after_drop": after_drop(rec),
+            "depth": depth_report(rec),
+            "p_one": sum(r["held"] == 1 for r in rows) / len(rows),
+            "held": [r["held"] for r in rows],
+            "statuses": {s: sum(r["status"] == s for r in rows) for s in ("ok", "timeout")},
+            "steps_per_grasp": float(np.mean([r["steps"] for r in rows])),
+            "cpu_s_per_grasp": round(cpu / len(rows), 3),
+        }
+        print(name, json.dumps(rows_out[name]["after_drop"]), f"{cpu:.0f} cpu-s", file=sys.stderr)
+    first = next(iter(rows_out.values()))
+    for r in rows_out.values():
+        r["cpu_ratio"] = round(r["cpu_s_per_grasp"] / first["cpu_s_per_grasp"], 2)
+        r["steps_ratio"] = round(r["steps_per_grasp"] / first["steps_per_grasp"], 2)
+    set_contacts(None, DEFAULTS["solimp"])
+    scene_mod.SOLVER_OPTIONS = DEFAULTS["option"]
+    return rows_out
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="stage", required=True)
+    cmp = sub.add_parser("compare", help="Several contact candidates on the same seeds.")
+    cmp.add_argument("--hand", choices=sorted(HANDS), default="three")
+    cmp.add_argument("--seeds", type=int, default=20)
+    cmp.add_argument("--first-seed", type=int, default=0)
+    cmp.add_argument("--candidate", action="append", required=True, help=parse_candidate.__doc__)
+    cmp.add_argument("--out", required=True)
     for name in ("depth", "converge"):
         p = sub.add_parser(name)
         p.add_argument("--hand", choices=sorted(HANDS), default="bin")
@@ -192,8 +286,16 @@ def main(argv: list[str] | None = None) -> None:
         help="Run only the half step (its full-step twin is another run's, same seeds).",
     )
     args = ap.parse_args(argv)
-    set_contacts(args.solref, args.solimp)
     seeds = range(args.first_seed, args.first_seed + args.seeds)
+    if args.stage == "compare":
+        t0 = time.perf_counter()
+        res = {"stage": "compare", "hand": args.hand, "seeds": [seeds.start, seeds.stop]}
+        res["candidates"] = compare(args.hand, seeds, args.candidate)
+        res["wall_s"] = round(time.perf_counter() - t0, 1)
+        with open(args.out, "w") as f:
+            json.dump(res, f, indent=1)
+        return
+    set_contacts(args.solref, args.solimp)
     t0 = time.perf_counter()
     result: dict[str, Any] = {
         "stage": args.stage,

@@ -153,3 +153,42 @@ def test_view_without_a_display_is_one_line_exit_2() -> None:
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1
     assert "display" in proc.stderr
+
+
+def test_bin_runs_the_designs_episode_and_scene() -> None:
+    """`sim bin --hand NAME` runs a campaign's grasp: the design's episode settings and
+    sensing, the campaigns' bin friction."""
+    from simplehands.hands.registry import resolve_hand
+    from simplehands.sim import BIN_FRICTION
+
+    out = invoke("bin", "--hand", "paper-bin", "--sweep", "--objects", "cylinder:4", "--json")
+    design = resolve_hand("paper-bin")
+    assert out["design"]["name"] == "paper-bin"
+    assert out["design"]["sensing"] == "encoders"
+    assert out["hand"] == design.hand.to_dict()
+    assert out["episode"]["sweep"] is True and out["episode"]["shake"] is False
+    for key, value in design.episode_overrides().items():
+        assert out["episode"][key] == value
+    assert out["scene"]["friction"] == BIN_FRICTION
+    assert out["n_held"] == sum(out["held"])
+
+
+def test_fig3_video_of_a_swept_bin_grasp(tmp_path: Path) -> None:
+    """Fig. 3 by a command: `--until-held N` tries seeds until a grasp holds N parts and
+    records that one (0 here: any bin shows it within a few seeds; the README's
+    two-part capture is `--until-held 2`)."""
+    video = tmp_path / "fig3.mp4"
+    out = invoke(
+        "bin", "--hand", "paper-bin", "--sweep", "--objects", "cylinder:6",
+        "--until-held", "0", "--max-seeds", "20", "--video", str(video), "--json",
+    )  # fmt: skip
+    # The recorded rerun of the seed found holds what the search saw.
+    assert out["n_held"] == 0
+    assert 1 <= out["seeds_tried"] <= 20 and out["seed"] == out["seeds_tried"] - 1
+    assert video.stat().st_size > 1000
+
+
+def test_until_held_that_no_seed_reaches_is_one_line() -> None:
+    proc = run("bin", "--objects", "cylinder:2", "--until-held", "3", "--max-seeds", "1")
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.count("\n") == 1 and "--until-held 3" in proc.stderr

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from collections.abc import Callable
@@ -52,9 +53,9 @@ def _hand_options(f: Callable[..., Any]) -> Callable[..., Any]:
         click.option(
             "--scene-friction",
             type=FRICTION,
-            default=0.0,
-            show_default=True,
-            help="Friction of the objects, table and bin.",
+            default=None,
+            help="Friction of the objects, table and bin [default: 0 on the table and palm; "
+            "in the bin the campaigns' BIN_FRICTION].",
         ),
         click.option(
             "--hand-file",
@@ -163,16 +164,19 @@ def _hand_file(path: Path) -> Any:
 
 def _scene(kw: dict[str, Any], kind: str) -> Any:
     from simplehands.geometry import parse_object_counts
-    from simplehands.sim import SceneSpec
+    from simplehands.sim import BIN_FRICTION, SceneSpec
 
+    friction = kw["scene_friction"]
     if kind == "bin":
+        # The campaigns' bin friction, so `sim bin --hand NAME` runs a campaign's grasp.
         objects = parse_object_counts(kw["objects"])
-        return SceneSpec(kind="bin", objects=objects, friction=kw["scene_friction"])
+        friction = BIN_FRICTION if friction is None else friction
+        return SceneSpec(kind="bin", objects=objects, friction=friction)
     return SceneSpec(
         kind=kind,
         objects=((single_object(kw), 1),),
         offset_xy=kw["offset_xy"],
-        friction=kw["scene_friction"],
+        friction=0.0 if friction is None else friction,
     )
 
 
@@ -209,16 +213,42 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
         from simplehands.sim.render import FrameRecorder
 
         recorder = FrameRecorder()
+    seed, tried = kw["seed"], 1
+    if kw.get("until_held") is not None:
+        seed, tried = _find_seed(hand, scene, episode, kw)
     outcome = run_grasp(
-        hand, scene, rng=np.random.default_rng(kw["seed"]), episode=episode, recorder=recorder
+        hand, scene, rng=np.random.default_rng(seed), episode=episode, recorder=recorder
     )
     result: dict[str, Any] = outcome.to_dict()
     result["hand"] = hand.to_dict()
     result["design"] = design.to_dict()
     result["scene"] = scene.to_dict()
-    result["seed"] = kw["seed"]
+    result["episode"] = dataclasses.asdict(episode)
+    result["seed"] = seed
+    result["seeds_tried"] = tried
     save_recording(recorder, kw, result)
     emit(result, as_json, summary=_summary(result))
+
+
+def _find_seed(hand: Any, scene: Any, episode: Any, kw: dict[str, Any]) -> tuple[int, int]:
+    """The first seed from ``--seed`` whose grasp holds ``--until-held`` parts, and how
+    many seeds were tried: bin outcomes are chaotic and differ across CPUs, so a figure
+    (Fig. 3's two-part capture) is found on the machine that renders it."""
+    import numpy as np
+
+    from simplehands.sim import run_grasp
+
+    want, limit = kw["until_held"], kw["max_seeds"]
+    for k in range(limit):
+        seed = kw["seed"] + k
+        outcome = run_grasp(hand, scene, rng=np.random.default_rng(seed), episode=episode)
+        if int(outcome.held.sum()) == want:
+            return seed, k + 1
+    last = kw["seed"] + limit - 1
+    raise SimpleHandsError(
+        f"--until-held {want}: no seed in {kw['seed']}..{last} held {want} parts "
+        "(raise --max-seeds)"
+    )
 
 
 def _summary(r: dict[str, Any]) -> str:
@@ -228,6 +258,7 @@ def _summary(r: dict[str, Any]) -> str:
     lines = [
         f"{r['scene']['kind']} grasp: status {r['status']}"
         + (f" ({r['detail']})" if r["detail"] else ""),
+        f"  seed {r['seed']}" + (f" ({r['seeds_tried']} tried)" if r["seeds_tried"] > 1 else ""),
         f"  held {r['n_held']} of {len(r['held'])} objects",
         f"  encoders (deg): {enc}",
         f"  {r['steps']} steps, {r['sim_time']:.2f} s simulated,"
@@ -270,6 +301,20 @@ def grasp(scene_kind: str, as_json: bool, **kw: Any) -> None:
 )
 @click.option("--shake", is_flag=True, help="Shake the bin before the grasp.")
 @click.option("--sweep", is_flag=True, help="Sweep the objects into a heap first (Fig. 3).")
+@click.option(
+    "--until-held",
+    type=click.IntRange(0, 100),
+    default=None,
+    help="Try seeds from --seed on until a grasp holds this many parts (e.g. 2: Fig. 3's "
+    "double capture), then run and record that one.",
+)
+@click.option(
+    "--max-seeds",
+    type=click.IntRange(1, 10000),
+    default=200,
+    show_default=True,
+    help="Seeds --until-held tries at most.",
+)
 @_hand_options
 @_media_options
 @json_option
