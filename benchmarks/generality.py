@@ -3,10 +3,11 @@
 For each bin (``prism345:8``, ``box:8``, ``capsule:8`` and a mixed bin) and each hand
 design (``paper-bin``, ``bin``) this builds a small shake+sweep training table of that
 design (the campaign's ``bin_attempt`` tables, :mod:`simplehands.tasks.binpick_tables`),
-fits the localizer on the **encoders and actuator only** (no wrist load, whatever the
-design's own sensing), and scores it on a held-out table of fresh bins (another seed)::
+fits the localizer with a campaign's settings on the **encoders and actuator only** (no
+wrist load, whatever the design's own sensing), and scores it on a held-out table of
+fresh bins (another seed)::
 
-    python benchmarks/generality.py --train 40 --test 30 --workers 2
+    python benchmarks/generality.py --train 60 --test 40 --workers 1
 
 Per (bin, design), on the held-out grasps: capture = P(exactly one part held);
 accept = the fraction of grasps the localizer accepts (one part, confident);
@@ -33,7 +34,7 @@ from simplehands.localize import LocalizerSettings
 from simplehands.localize.evaluate import evaluate
 from simplehands.sim.episode import bin_episode
 from simplehands.tables.storage import load
-from simplehands.tasks.binpick import check_bin
+from simplehands.tasks.binpick import CampaignSpec, check_bin
 from simplehands.tasks.binpick_score import wilson_interval
 from simplehands.tasks.binpick_tables import ensure_table, fit_localizer, table_spec
 
@@ -46,6 +47,19 @@ def _episode(design: Any) -> dict[str, Any]:
     """The design's episode settings that differ from ``bin_episode()`` (as campaigns)."""
     base = bin_episode()
     return {k: v for k, v in design.episode_overrides().items() if getattr(base, k) != v}
+
+
+def _settings() -> LocalizerSettings:
+    """A campaign's localizer settings (``CampaignSpec``'s defaults), encoders only."""
+    c = CampaignSpec()
+    return LocalizerSettings(
+        threshold=c.threshold,
+        position_tol=c.class_position_tol,
+        angle_tol=c.class_angle_tol,
+        min_class_size=c.min_class_size,
+        n_neighbors=c.n_neighbors,
+        use_load=False,
+    )
 
 
 def _rate(k: int, n: int) -> dict[str, Any]:
@@ -70,7 +84,7 @@ def measure(objects: str, name: str, args: argparse.Namespace) -> dict[str, Any]
             chunk_size=10,
         )
         paths.append(ensure_table(spec, args.cache, workers=args.workers, progress=False)[0])
-    model = fit_localizer(paths[0], LocalizerSettings(use_load=False))
+    model = fit_localizer(paths[0], _settings())
     test, _spec = load(paths[1])
     m = evaluate(model, test, rng=np.random.default_rng(args.seed))
     n = m["samples"]
