@@ -66,3 +66,18 @@ def test_a_shorter_step_is_a_harder_contact() -> None:
     deep_2ms = _deepest_hand_contact(0.002)
     deep_1ms = _deepest_hand_contact(0.001)
     assert deep_1ms < 0.5 * deep_2ms
+
+
+def test_solver_options_are_the_models() -> None:
+    """The scene's ``<option>`` is ``SOLVER_OPTIONS`` (contact_penetration.py compares
+    candidates by replacing it): implicitfast integration, pyramidal cone."""
+    import mujoco
+
+    from simplehands.sim.scene import SOLVER_OPTIONS
+
+    scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:2"))
+    assert SOLVER_OPTIONS in scene_mjcf(SimpleHandSpec(), scene).xml
+    m, _ = Physics(SimpleHandSpec(), scene)._handles()
+    assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    assert m.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
+    assert m.opt.timestep == scene.timestep
