@@ -87,4 +87,5 @@ nav:
       - bench_scaling: results/bench_scaling.md
       - bench_mesh: results/bench_mesh.md
       - bench_settle_timeouts: results/bench_settle_timeouts.md
+      - generality: results/generality.md
       - Benchmarks (pasted): results/benchmarks.md
