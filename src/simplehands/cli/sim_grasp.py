@@ -258,7 +258,6 @@ def _summary(r: dict[str, Any]) -> str:
     lines = [
         f"{r['scene']['kind']} grasp: status {r['status']}"
         + (f" ({r['detail']})" if r["detail"] else ""),
-        f"  seed {r['seed']}" + (f" ({r['seeds_tried']} tried)" if r["seeds_tried"] > 1 else ""),
         f"  held {r['n_held']} of {len(r['held'])} objects",
         f"  encoders (deg): {enc}",
         f"  {r['steps']} steps, {r['sim_time']:.2f} s simulated,"
@@ -268,6 +267,8 @@ def _summary(r: dict[str, Any]) -> str:
         if held:
             x, y, z = (1e3 * v for v in pose[:3])
             lines.append(f"  {name} in the hand at ({x:.1f}, {y:.1f}, {z:.1f}) mm")
+    if r["seeds_tried"] > 1:  # --until-held moved on from --seed
+        lines.append(f"  seed {r['seed']} ({r['seeds_tried']} seeds tried)")
     for key in ("video", "frames"):
         if key in r:
             lines.append(f"  {key}: {r[key]}")
