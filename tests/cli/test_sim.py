@@ -192,3 +192,12 @@ def test_until_held_that_no_seed_reaches_is_one_line() -> None:
     proc = run("bin", "--objects", "cylinder:2", "--until-held", "3", "--max-seeds", "1")
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.count("\n") == 1 and "--until-held 3" in proc.stderr
+
+
+def test_bin_timestep_keeps_the_control_period() -> None:
+    """`--timestep 0.001` (harder contacts) keeps the 40 ms control period."""
+    out = invoke("bin", "--objects", "cylinder:3", "--timestep", "0.001", "--json")
+    assert out["scene"]["timestep"] == 0.001
+    assert out["episode"]["chunk_steps"] * 0.001 == pytest.approx(0.04)
+    proc = run("bin", "--timestep", "0.003")
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1

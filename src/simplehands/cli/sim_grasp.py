@@ -171,7 +171,8 @@ def _scene(kw: dict[str, Any], kind: str) -> Any:
         # The campaigns' bin friction, so `sim bin --hand NAME` runs a campaign's grasp.
         objects = parse_object_counts(kw["objects"])
         friction = BIN_FRICTION if friction is None else friction
-        return SceneSpec(kind="bin", objects=objects, friction=friction)
+        step = {} if kw.get("timestep") is None else {"timestep": kw["timestep"]}
+        return SceneSpec(kind="bin", objects=objects, friction=friction, **step)
     return SceneSpec(
         kind=kind,
         objects=((single_object(kw), 1),),
@@ -207,7 +208,10 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     scene = _scene(kw, kind)
     # The design's episode settings (reach depth, sweep offset): `sim bin --hand bin`
     # runs the grasp a campaign runs.
-    episode = EpisodeSpec(shake=shake, sweep=sweep, **design.episode_overrides())
+    # A finer step (--timestep, harder contacts: docs/derivations/contacts.md) keeps
+    # the episode's 40 ms control period: the chunk is counted in steps.
+    chunk = max(1, round(EpisodeSpec().chunk_steps * 0.002 / scene.timestep))
+    episode = EpisodeSpec(shake=shake, sweep=sweep, chunk_steps=chunk, **design.episode_overrides())
     recorder = None
     if kw.get("video") is not None or kw.get("frames_dir") is not None:
         from simplehands.sim.render import FrameRecorder
@@ -308,6 +312,14 @@ def grasp(scene_kind: str, as_json: bool, **kw: Any) -> None:
     default=None,
     help="Try seeds from --seed on until a grasp holds this many parts (e.g. 2: Fig. 3's "
     "double capture), then run and record that one.",
+)
+@click.option(
+    "--timestep",
+    type=click.Choice(["0.002", "0.001", "0.0005"]),
+    default=None,
+    callback=lambda _ctx, _p, v: None if v is None else float(v),
+    help="MuJoCo step, s: 0.001 and 0.0005 harden the contacts (fingers <= 0.5 mm into "
+    "parts, docs/derivations/contacts.md) at 1.7x and 3.4x the CPU [default: 0.002].",
 )
 @click.option(
     "--max-seeds",
