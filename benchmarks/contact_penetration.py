@@ -262,7 +262,7 @@ def compare(hand: str, seeds: range, candidates: list[str]) -> dict[str, Any]:
     return rows_out
 
 
-def main(argv: list[str] | None = None) -> None:
+def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="stage", required=True)
     cmp = sub.add_parser("compare", help="Several contact candidates on the same seeds.")
@@ -285,7 +285,11 @@ def main(argv: list[str] | None = None) -> None:
         action="store_true",
         help="Run only the half step (its full-step twin is another run's, same seeds).",
     )
-    args = ap.parse_args(argv)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> None:
+    args = _parser().parse_args(argv)
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     if args.stage == "compare":
         t0 = time.perf_counter()

@@ -13,7 +13,7 @@ import click
 
 from simplehands.cli.guard import FRICTION, SEED, FiniteFloat
 from simplehands.cli.output import emit, json_option
-from simplehands.cli.sim_objects import save_recording, single_object
+from simplehands.cli.sim_objects import find_seed, save_recording, single_object
 from simplehands.errors import SimpleHandsError
 
 #: Object sizes: the hand spans about 10 cm; half a metre is far beyond any grasp.
@@ -219,7 +219,7 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
         recorder = FrameRecorder()
     seed, tried = kw["seed"], 1
     if kw.get("until_held") is not None:
-        seed, tried = _find_seed(hand, scene, episode, kw)
+        seed, tried = find_seed(hand, scene, episode, kw)
     outcome = run_grasp(
         hand, scene, rng=np.random.default_rng(seed), episode=episode, recorder=recorder
     )
@@ -232,27 +232,6 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     result["seeds_tried"] = tried
     save_recording(recorder, kw, result)
     emit(result, as_json, summary=_summary(result))
-
-
-def _find_seed(hand: Any, scene: Any, episode: Any, kw: dict[str, Any]) -> tuple[int, int]:
-    """The first seed from ``--seed`` whose grasp holds ``--until-held`` parts, and how
-    many seeds were tried: bin outcomes are chaotic and differ across CPUs, so a figure
-    (Fig. 3's two-part capture) is found on the machine that renders it."""
-    import numpy as np
-
-    from simplehands.sim import run_grasp
-
-    want, limit = kw["until_held"], kw["max_seeds"]
-    for k in range(limit):
-        seed = kw["seed"] + k
-        outcome = run_grasp(hand, scene, rng=np.random.default_rng(seed), episode=episode)
-        if int(outcome.held.sum()) == want:
-            return seed, k + 1
-    last = kw["seed"] + limit - 1
-    raise SimpleHandsError(
-        f"--until-held {want}: no seed in {kw['seed']}..{last} held {want} parts "
-        "(raise --max-seeds)"
-    )
 
 
 def _summary(r: dict[str, Any]) -> str:

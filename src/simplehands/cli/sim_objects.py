@@ -1,4 +1,4 @@
-"""What the ``sim`` commands of both hands share: the one object, the recording.
+"""What the ``sim`` commands share: the one object, the recording, the seed search.
 
 Shared by ``sim grasp|export`` for the simple hand and for the Barrett hand
 (:mod:`simplehands.cli.sim_barrett`), so neither command module imports the other.
@@ -30,3 +30,25 @@ def save_recording(recorder: Any, kw: dict[str, Any], result: dict[str, Any]) ->
             result["video"] = str(recorder.write_video(kw["video"]))
     finally:
         recorder.close()
+
+
+def find_seed(hand: Any, scene: Any, episode: Any, kw: dict[str, Any]) -> tuple[int, int]:
+    """The first seed from ``--seed`` whose grasp holds ``--until-held`` parts, and how
+    many seeds were tried: bin outcomes are chaotic and differ across CPUs, so a figure
+    (Fig. 3's two-part capture) is found on the machine that renders it."""
+    import numpy as np
+
+    from simplehands.errors import SimpleHandsError
+    from simplehands.sim import run_grasp
+
+    want, limit = kw["until_held"], kw["max_seeds"]
+    for k in range(limit):
+        seed = kw["seed"] + k
+        outcome = run_grasp(hand, scene, rng=np.random.default_rng(seed), episode=episode)
+        if int(outcome.held.sum()) == want:
+            return seed, k + 1
+    last = kw["seed"] + limit - 1
+    raise SimpleHandsError(
+        f"--until-held {want}: no seed in {kw['seed']}..{last} held {want} parts "
+        "(raise --max-seeds)"
+    )
