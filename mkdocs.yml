@@ -88,4 +88,5 @@ nav:
       - bench_mesh: results/bench_mesh.md
       - bench_settle_timeouts: results/bench_settle_timeouts.md
       - bench_solver: results/bench_solver.md
+      - generality: results/generality.md
       - Benchmarks (pasted): results/benchmarks.md

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from collections.abc import Callable
@@ -12,7 +13,7 @@ import click
 
 from simplehands.cli.guard import FRICTION, SEED, FiniteFloat
 from simplehands.cli.output import emit, json_option
-from simplehands.cli.sim_objects import save_recording, single_object
+from simplehands.cli.sim_objects import find_seed, save_recording, single_object
 from simplehands.errors import SimpleHandsError
 
 #: Object sizes: the hand spans about 10 cm; half a metre is far beyond any grasp.
@@ -52,9 +53,9 @@ def _hand_options(f: Callable[..., Any]) -> Callable[..., Any]:
         click.option(
             "--scene-friction",
             type=FRICTION,
-            default=0.0,
-            show_default=True,
-            help="Friction of the objects, table and bin.",
+            default=None,
+            help="Friction of the objects, table and bin [default: 0 on the table and palm; "
+            "in the bin the campaigns' BIN_FRICTION].",
         ),
         click.option(
             "--hand-file",
@@ -163,16 +164,20 @@ def _hand_file(path: Path) -> Any:
 
 def _scene(kw: dict[str, Any], kind: str) -> Any:
     from simplehands.geometry import parse_object_counts
-    from simplehands.sim import SceneSpec
+    from simplehands.sim import BIN_FRICTION, SceneSpec
 
+    friction = kw["scene_friction"]
     if kind == "bin":
+        # The campaigns' bin friction, so `sim bin --hand NAME` runs a campaign's grasp.
         objects = parse_object_counts(kw["objects"])
-        return SceneSpec(kind="bin", objects=objects, friction=kw["scene_friction"])
+        friction = BIN_FRICTION if friction is None else friction
+        step = {} if kw.get("timestep") is None else {"timestep": kw["timestep"]}
+        return SceneSpec(kind="bin", objects=objects, friction=friction, **step)
     return SceneSpec(
         kind=kind,
         objects=((single_object(kw), 1),),
         offset_xy=kw["offset_xy"],
-        friction=kw["scene_friction"],
+        friction=0.0 if friction is None else friction,
     )
 
 
@@ -203,20 +208,28 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     scene = _scene(kw, kind)
     # The design's episode settings (reach depth, sweep offset): `sim bin --hand bin`
     # runs the grasp a campaign runs.
-    episode = EpisodeSpec(shake=shake, sweep=sweep, **design.episode_overrides())
+    # A finer step (--timestep, harder contacts: docs/derivations/contacts.md) keeps
+    # the episode's 40 ms control period: the chunk is counted in steps.
+    chunk = max(1, round(EpisodeSpec().chunk_steps * 0.002 / scene.timestep))
+    episode = EpisodeSpec(shake=shake, sweep=sweep, chunk_steps=chunk, **design.episode_overrides())
     recorder = None
     if kw.get("video") is not None or kw.get("frames_dir") is not None:
         from simplehands.sim.render import FrameRecorder
 
         recorder = FrameRecorder()
+    seed, tried = kw["seed"], 1
+    if kw.get("until_held") is not None:
+        seed, tried = find_seed(hand, scene, episode, kw)
     outcome = run_grasp(
-        hand, scene, rng=np.random.default_rng(kw["seed"]), episode=episode, recorder=recorder
+        hand, scene, rng=np.random.default_rng(seed), episode=episode, recorder=recorder
     )
     result: dict[str, Any] = outcome.to_dict()
     result["hand"] = hand.to_dict()
     result["design"] = design.to_dict()
     result["scene"] = scene.to_dict()
-    result["seed"] = kw["seed"]
+    result["episode"] = dataclasses.asdict(episode)
+    result["seed"] = seed
+    result["seeds_tried"] = tried
     save_recording(recorder, kw, result, progress=False if as_json else None)
     emit(result, as_json, summary=_summary(result))
 
@@ -237,6 +250,8 @@ def _summary(r: dict[str, Any]) -> str:
         if held:
             x, y, z = (1e3 * v for v in pose[:3])
             lines.append(f"  {name} in the hand at ({x:.1f}, {y:.1f}, {z:.1f}) mm")
+    if r["seeds_tried"] > 1:  # --until-held moved on from --seed
+        lines.append(f"  seed {r['seed']} ({r['seeds_tried']} seeds tried)")
     for key in ("video", "frames"):
         if key in r:
             lines.append(f"  {key}: {r[key]}")
@@ -270,6 +285,28 @@ def grasp(scene_kind: str, as_json: bool, **kw: Any) -> None:
 )
 @click.option("--shake", is_flag=True, help="Shake the bin before the grasp.")
 @click.option("--sweep", is_flag=True, help="Sweep the objects into a heap first (Fig. 3).")
+@click.option(
+    "--until-held",
+    type=click.IntRange(0, 100),
+    default=None,
+    help="Try seeds from --seed on until a grasp holds this many parts (e.g. 2: Fig. 3's "
+    "double capture), then run and record that one.",
+)
+@click.option(
+    "--timestep",
+    type=click.Choice(["0.002", "0.001", "0.0005"]),
+    default=None,
+    callback=lambda _ctx, _p, v: None if v is None else float(v),
+    help="MuJoCo step, s: 0.001 and 0.0005 harden the contacts (fingers <= 0.5 mm into "
+    "parts, docs/derivations/contacts.md) at 1.7x and 3.4x the CPU [default: 0.002].",
+)
+@click.option(
+    "--max-seeds",
+    type=click.IntRange(1, 10000),
+    default=200,
+    show_default=True,
+    help="Seeds --until-held tries at most.",
+)
 @_hand_options
 @_media_options
 @json_option
