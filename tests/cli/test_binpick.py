@@ -205,3 +205,11 @@ def test_unknown_hand_elsewhere_is_one_line_exit_2(
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "--hand" in err
+
+
+def test_the_demo_says_which_hand_ran_and_why_not_the_papers() -> None:
+    from simplehands.cli.demo import _hand_note
+
+    note = _hand_note("bin")
+    assert "five fingers" in note and "--hand paper-bin" in note and "negative result" in note
+    assert _hand_note("paper-bin") == "hand: paper-bin"

@@ -103,7 +103,19 @@ def demo(
         text += [
             f"bin picking: {spec.objects}, {spec.trials} trials a strategy, budget "
             f"{spec.attempts} attempts, seed {spec.seed}",
+            _hand_note(spec.design["name"]),
             format_table(results_table(results)),
             f"report: {report}",
         ]
     emit(result, as_json, summary="\n".join(text))
+
+
+def _hand_note(name: str) -> str:
+    """Which hand ran, and why the demo's default is not the paper's."""
+    if name == "bin":
+        return (
+            "hand: bin (five fingers, friction 0.7, a wrist-load sensor), not the paper's "
+            "three low-friction fingers on encoders only: with that hand (--hand paper-bin) "
+            "no design we found captures one part often enough (README, a negative result)"
+        )
+    return f"hand: {name}"
