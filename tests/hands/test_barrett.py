@@ -147,3 +147,15 @@ def test_sim_grasp_barrett_json_and_bad_scene() -> None:
     )
     assert bad.returncode == 2 and "--scene" in bad.stderr
     assert len(bad.stderr.strip().splitlines()) == 1
+
+
+def test_barrett_is_a_registered_design_of_its_own_kind() -> None:
+    from simplehands.cli.sim_barrett import is_barrett
+    from simplehands.hands.registry import hand_names, resolve_hand
+
+    design = resolve_hand("barrett")
+    assert "barrett" in hand_names()
+    assert design.kind == "barrett" and design.hand == BarrettHandSpec()
+    assert design.with_hand(friction=0.3).hand == BarrettHandSpec(friction=0.3)
+    assert is_barrett({"hand_name": "barrett"}) and not is_barrett({"hand_name": "simple"})
+    assert not is_barrett({"hand_name": None})

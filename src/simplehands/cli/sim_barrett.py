@@ -11,9 +11,19 @@ from simplehands.cli.sim_objects import save_recording, single_object
 from simplehands.errors import ParameterError, SimpleHandsError
 
 
+def is_barrett(kw: dict[str, Any]) -> bool:
+    """Whether ``--hand`` names a design of the Barrett kind (``hands.registry``)."""
+    from simplehands.hands.registry import resolve_hand
+
+    name = kw.get("hand_name")
+    return name is not None and resolve_hand(name).kind == "barrett"
+
+
 def barrett_hand(kw: dict[str, Any]) -> Any:
-    """The Barrett spec, with ``--friction`` applied when given."""
-    from simplehands.hands.barrett import BarrettHandSpec
+    """The ``--hand`` design's Barrett spec, with ``--friction`` applied when given."""
+    from dataclasses import replace
+
+    from simplehands.hands.registry import resolve_hand
 
     if kw.get("hand_file") is not None:
         raise ParameterError(
@@ -21,7 +31,8 @@ def barrett_hand(kw: dict[str, Any]) -> Any:
         )
     if kw.get("coupling") is not None or kw.get("finger_offset") is not None:
         raise ParameterError("--coupling", kw.get("coupling"), "unset with --hand barrett")
-    return BarrettHandSpec(**({} if kw.get("friction") is None else {"friction": kw["friction"]}))
+    hand = resolve_hand(kw["hand_name"]).hand
+    return hand if kw.get("friction") is None else replace(hand, friction=kw["friction"])
 
 
 def barrett_scene(kw: dict[str, Any], scene_kind: str) -> Any:

@@ -12,6 +12,7 @@ import click
 
 from simplehands.cli.guard import FRICTION, SEED, FiniteFloat
 from simplehands.cli.output import emit, json_option
+from simplehands.cli.sim_barrett import is_barrett
 from simplehands.cli.sim_objects import save_recording, single_object
 from simplehands.errors import SimpleHandsError
 
@@ -134,7 +135,7 @@ def _design(kw: dict[str, Any]) -> Any:
 def _hand(kw: dict[str, Any], default: Any = None) -> Any:
     from simplehands.hands import SimpleHandSpec
 
-    if kw.get("hand_name") == "barrett":
+    if is_barrett(kw):
         raise SimpleHandsError("--hand barrett runs only 'sim grasp' and 'sim export'")
     if kw["hand_file"] is not None:
         base = _hand_file(kw["hand_file"])
@@ -194,7 +195,7 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
         writable_file("--video", Path(kw["video"]))
     if kw.get("frames_dir") is not None:
         writable_dir("--frames", Path(kw["frames_dir"]))
-    if kw.get("hand_name") == "barrett":
+    if is_barrett(kw):
         from simplehands.cli.sim_barrett import grasp_barrett
 
         return grasp_barrett(kw, kind, as_json)
@@ -318,7 +319,7 @@ def export(scene_kind: str, out: Path, as_json: bool, **kw: Any) -> None:
     from simplehands.sim.scene import scene_mjcf
 
     writable_file("--out", out)
-    if kw.get("hand_name") == "barrett":
+    if is_barrett(kw):
         from simplehands.cli.sim_barrett import export_barrett
 
         return export_barrett(kw, scene_kind, out, as_json)

@@ -113,21 +113,24 @@ def build(
         episode = design_episode | episode
         if friction is None:
             friction = design_friction
-    if hand_name == "barrett":
-        from simplehands.hands.barrett import BarrettHandSpec
+    from simplehands.cli.sim_barrett import is_barrett
+
+    barrett_hand = is_barrett({"hand_name": hand_name})
+    if barrett_hand:
+        from dataclasses import replace as _replace
+
+        from simplehands.hands.registry import resolve_hand
 
         if design is not None:
             raise ParameterError("--design", design, "unset with --hand barrett")
-        barrett = BarrettHandSpec()
+        barrett = resolve_hand(hand_name).hand
+        if friction is None:
+            friction = barrett.friction  # the table's, as the hand's default
         if hand_friction is not None:
-            from dataclasses import replace as _replace
-
             barrett = _replace(barrett, friction=hand_friction)
         hand = barrett.to_dict()
         generator = "barrett-" + (generator or "dynamic")
         scene = scene or "table"
-        if friction is None:
-            friction = BarrettHandSpec().friction
     elif hand_name is not None:
         from simplehands.hands.registry import resolve_hand
 
@@ -141,7 +144,7 @@ def build(
             for k, v in chosen.episode_overrides().items()
             if v != {"reach_depth": None, "sweep_grasp_offset": 0.0}[k]
         } | episode
-    if hand_friction is not None and hand_name != "barrett":
+    if hand_friction is not None and not barrett_hand:
         from simplehands.hands import SimpleHandSpec
 
         hand = SimpleHandSpec.from_dict({**SimpleHandSpec().to_dict(), **hand}).to_dict()

@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from simplehands.errors import ParameterError, SimpleHandsError
+from simplehands.hands.barrett import BarrettHandSpec
 from simplehands.hands.simple_hand import SimpleHandSpec, bin_hand
 
 SENSING = ("load", "encoders")
@@ -34,6 +35,7 @@ SENSING = ("load", "encoders")
 #: class's ``from_dict`` here (and its MJCF writer where scenes are built).
 KINDS: dict[str, Callable[[dict[str, Any]], Any]] = {
     "simple": SimpleHandSpec.from_dict,
+    "barrett": BarrettHandSpec.from_dict,
 }
 
 
@@ -201,10 +203,21 @@ def _paper_bin() -> HandDesign:
     )
 
 
+def _barrett() -> HandDesign:
+    return HandDesign(
+        name="barrett",
+        hand=BarrettHandSpec(),  # type: ignore[arg-type]
+        kind="barrett",
+        sensing="encoders",
+        description="the BH8-280 of Sec. 3: stiff, frictional, 7 DOF, 4 actuators",
+    )
+
+
 _REGISTRY: dict[str, Callable[[], HandDesign]] = {
     "simple": _simple,
     "bin": _bin,
     "paper-bin": _paper_bin,
+    "barrett": _barrett,
 }
 
 
