@@ -15,7 +15,7 @@ from simplehands.cli.output import emit, json_option
     "--min-cluster-size",
     type=int,
     default=None,
-    help="HDBSCAN's smallest cluster [default: max(5, 10 % of the grasps)].",
+    help="HDBSCAN's smallest cluster [default: max(5, 5 % of the grasps)].",
 )
 @json_option
 def clusters(table_dir: Path, min_cluster_size: int | None, as_json: bool) -> None:

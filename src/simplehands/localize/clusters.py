@@ -27,9 +27,13 @@ from numpy.typing import NDArray
 
 from simplehands.errors import ParameterError
 
-#: Default smallest cluster: a tenth of the table, at least 5 grasps. HDBSCAN merges
-#: groups smaller than this into their neighbours or leaves them as noise.
-MIN_CLUSTER_SHARE = 0.1
+#: Default smallest cluster: a twentieth of the table, at least 5 grasps. HDBSCAN merges
+#: groups smaller than this into their neighbours or leaves them as noise. (measured) A
+#: tenth was too coarse: on a 60-grasp mug table, 5 side grasps whose third finger had
+#: wrapped after a TorqueSwitch trip form a tight group of their own, and with 6 as the
+#: smallest cluster HDBSCAN merged them into the upright cluster (purity 76 %);
+#: docs/guide/section3.md.
+MIN_CLUSTER_SHARE = 0.05
 MIN_CLUSTER_FLOOR = 5
 
 
@@ -159,7 +163,7 @@ def cluster_table(
     table : pyarrow.Table
         A grasp table (``simplehands.tables.storage.load``), any hand.
     min_cluster_size : int, optional
-        HDBSCAN's smallest cluster; default ``max(5, 10 % of the rows)``.
+        HDBSCAN's smallest cluster; default ``max(5, 5 % of the rows)``.
 
     Returns
     -------
