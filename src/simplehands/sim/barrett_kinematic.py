@@ -195,6 +195,55 @@ class KinematicCloser:
             energy=self.energy(encoders, pose),
         )
 
+    def follow(
+        self, pose: Any, start: KinematicGrasp, hint: NDArray[np.float64] | None = None
+    ) -> KinematicGrasp | None:
+        """The fingers of grasp ``start`` following the object to world pose ``pose``.
+
+        Each finger keeps its TorqueSwitch state (the refinement moves the object under
+        closed fingers, it does not re-close them from open): an engaged finger closes
+        or opens along its coupled path to first contact; a broken-away finger keeps
+        its proximal angle (the worm holds it) and only its distal link follows.
+        ``None`` when a held proximal link would be inside the object there.
+        """
+        h = self.ph.hand
+        r = h.coupling_ratio
+        hint = start.encoders if hint is None else hint
+        enc, touching = [h.spread], []
+        for k in FINGERS:
+            pn, dn = f"prox_{k}", f"dist_{k}"
+            s0 = float(start.encoders[2 * k - 1])
+            if not start.broke_away[k - 1]:
+
+                def coupled(s: float, pn: str = pn, dn: str = dn) -> dict[str, float]:
+                    return {pn: s, dn: min(r * s, h.distal_max)}
+
+                s = self._first(pose, k, coupled, 0.0, h.proximal_max, float(hint[2 * k - 1]))
+                s = h.proximal_max if s is None else s
+                enc += [s, min(r * s, h.distal_max)]
+                self._set(pose, coupled(s + ANGLE_TOL))
+                prox, dist = self._touch(k)
+                touching.append("dist" if dist and not prox else "prox" if prox else "none")
+                continue
+            self._set(pose, {pn: s0, dn: 0.0})
+            if self._touch(k)[0]:
+                return None  # the object would push into the held proximal link
+
+            def distal(t: float, pn: str = pn, dn: str = dn, s0: float = s0) -> dict[str, float]:
+                return {pn: s0, dn: t}
+
+            t = self._first_distal(pose, k, distal, 0.0, h.distal_max)
+            enc += [s0, h.distal_max if t is None else t]
+            touching.append("none" if t is None else "dist")
+        encoders = np.array(enc, dtype=np.float64)
+        return KinematicGrasp(
+            encoders=encoders,
+            broke_away=start.broke_away.copy(),
+            touching=tuple(touching),
+            start_contact=False,
+            energy=self.energy(encoders, pose),
+        )
+
     def _first_distal(self, pose: Any, k: int, angles: Any, lo: float, hi: float) -> float | None:
         """As :meth:`_first`, but only the distal link's contact counts."""
         s = lo

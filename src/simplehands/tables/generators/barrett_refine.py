@@ -1,26 +1,29 @@
 """The Barrett ``refine`` generator (Sec. 3.3, Fig. 11 (c)): kinematic, then annealed.
 
 "the kinematic samples are perturbed into the nearest statically stable minimum energy
-configuration using simulated annealing" (Sec. 3.3). Each sample starts as the
-kinematic generator's (same seed, same start, same closure); then simulated annealing
-moves the object on the table (x, y and yaw; it keeps its resting face) to lower
+configuration using simulated annealing" (Sec. 3.3), a refinement "motivated by
+Section 2", where the energy is the potential of the finger springs. Each sample starts
+as the kinematic generator's (same seed, same start, same closure); then simulated
+annealing moves the object on the table (x, y and yaw; it keeps its resting face), the
+fingers re-closing onto it at every pose (they follow the object and stay in contact),
+to lower
 
-    F(q) = E(q) + mu m g (|p - p_0| + rho |yaw - yaw_0|),
+    E(q) = sum_k K/2 (c - L_k(q))^2 + m g z_com(q).
 
-where E is the closed hand's motor-plus-gravity potential at pose q (the fingers
-re-closed kinematically there) and the second term the work friction takes to slide the
-object from its kinematic pose p_0, on the table (mu_table m g) and along the fingers
-that squeeze it (mu_hand times each touching finger's stall torque over its lever);
-rho is the friction radius of the footprint, a third of the bounding radius. A pose
-where no small move lowers F is statically stable: the energy a move would release does
-not pay the friction it must overcome.
+The stiff position-controlled finger motors are springs of stiffness K (``motor_kp``)
+about one commanded closure c, the same for the three fingers: the hand is told to
+close to where its fingers met the object (the mean first-contact drive closure
+``L_k = prox_k + dist_k`` of the kinematic sample) plus the stall lag
+``motor_torque / motor_kp``. A finger pushed open presses harder, so the fingers'
+equilibrium centres the object between them, unlike constant-torque motors (two fingers
+against one push the object off). Friction is dissipative, not energy: it makes the
+descent a short one into the nearest well (small steps, a temperature that falls to
+zero), it does not add a term.
 
 Moves are refused that would let a finger that touched the object close past it (the
-motor potential keeps falling as a finger closes on nothing, so the "minimum" would be
-a hand that lets go) or that would need a finger to open (the Barrett's worm drives
-cannot be back-driven: the object is squeezed, it never pushes a finger back). Because
-F(q_0) = E(q_0) and the best F seen is kept, the refined energy never exceeds the
-kinematic one (E <= F <= E_0). docs/derivations/barrett-refine.md gives the reasons.
+hand would no longer hold it) or that start the object inside an open finger. Because
+the best energy seen is kept and the start is one of the candidates, the refined energy
+never exceeds the start's. docs/derivations/barrett-refine.md gives the reasons.
 """
 
 from __future__ import annotations
@@ -32,22 +35,22 @@ from typing import Any
 import numpy as np
 
 from simplehands.geometry.rotations import quat_from_axis_angle, quat_multiply
-from simplehands.tables.generators.barrett_dynamic import barrett_of, draw_start, object_of
+from simplehands.tables.generators.barrett_dynamic import barrett_of, draw_start
 from simplehands.tables.generators.barrett_kinematic import closer_of, kinematic_row
 from simplehands.tables.spec import TableSpec
 
-GRAVITY = 9.81
 #: Annealing schedule: iterations, first step sizes (m, rad), their final share, and the
-#: first temperature as a share of the motor torque times the first angular step (the
-#: energy scale of one move). (tuned: 60 moves settle a mug within 0.5 mm.)
-ITERATIONS = 60
+#: first temperature as a share of K * lag^2 (the spring energy of one stalled finger).
+#: (tuned: 120 moves bring a mug 10 mm off centre to within 0.5 mm of its well.)
+ITERATIONS = 120
 STEP_XY = 0.003
 STEP_YAW = math.radians(4.0)
 STEP_FINAL = 0.1
-T0_SHARE = 0.5
-#: A move may open no finger's drive (proximal + distal) by more than this (rad): about
-#: the encoder resolution, so the scan's discretisation does not block every move.
-OPEN_TOL = 2e-3
+T0_SHARE = 0.2
+#: The descent that ends the annealing: compass steps in x and y (m), each halved when
+#: no neighbour is lower, and at most this many moves per step size.
+DESCENT_STEPS = (1e-3, 5e-4, 2.5e-4, 1.25e-4)
+DESCENT_MOVES = 12
 
 
 def _moved(pose0: np.ndarray, dx: float, dy: float, dyaw: float) -> np.ndarray:
@@ -60,9 +63,30 @@ def _moved(pose0: np.ndarray, dx: float, dy: float, dyaw: float) -> np.ndarray:
     return pose
 
 
+def drive(encoders: np.ndarray) -> np.ndarray:
+    """Each finger's drive closure ``prox + dist`` (rad) from the 7 encoders."""
+    return np.asarray(encoders[1:], dtype=np.float64).reshape(3, 2).sum(1)
+
+
+def spring_energy(
+    grasp: Any, command: float, stiffness: float, held: np.ndarray, gravity: float
+) -> float:
+    """``sum_k K/2 (c - L_k)^2`` over the fingers ``held`` plus the object's gravity
+    (J); ``gravity`` is the object's ``m g z_com`` part of the closer's energy."""
+    # One-sided: a finger whose contact lies beyond the command rests short of the
+    # object and pushes with nothing.
+    gap = command - drive(grasp.encoders)[held]
+    return float(0.5 * stiffness * np.sum(gap**2) + gravity)
+
+
+def _gravity(closer: Any, grasp: Any, pose: np.ndarray) -> float:
+    """The ``m g z_com`` part of the closer's motor-plus-gravity energy."""
+    return float(grasp.energy + closer.ph.hand.motor_torque * np.sum(grasp.encoders[1:]))
+
+
 def refine(
     spec: TableSpec, pose0: np.ndarray, *, rng: np.random.Generator
-) -> tuple[np.ndarray, Any, Any, float]:
+) -> tuple[np.ndarray, Any, Any, float, float]:
     """Anneal the kinematic grasp at ``pose0``.
 
     Returns
@@ -71,31 +95,26 @@ def refine(
         The refined world pose.
     grasp, grasp0 : KinematicGrasp
         The closure there and at the start.
-    friction_work : float, J
-        The friction term at the refined pose.
+    energy, energy0 : float, J
+        The spring energy there and at the start.
     """
     closer = closer_of(spec)
-    obj = object_of(spec)
     hand = barrett_of(spec)
-    mu_mg = float(spec.friction) * float(obj.mass) * GRAVITY
-    # The squeeze: each touching finger presses with about its stall torque over its
-    # lever (half the proximal link for a proximal contact, the distal link's middle for a
-    # distal one); sliding the object along the fingers costs mu_hand times that force.
-    levers = {
-        "prox": 0.5 * hand.proximal_length,
-        "dist": hand.proximal_length + 0.5 * hand.distal_length,
-    }
-    rho = float(obj.bounding_radius) / 3.0
     grasp0 = closer.close(pose0)
-    if grasp0.start_contact:
-        return pose0, grasp0, grasp0, 0.0
-    squeeze = sum(hand.motor_torque / levers[t] for t in grasp0.touching if t != "none")
-    mu_mg += hand.friction * squeeze
+    held = np.array([t != "none" for t in grasp0.touching])
+    if grasp0.start_contact or not held.any():
+        e0 = _gravity(closer, grasp0, pose0)
+        return pose0, grasp0, grasp0, e0, e0
+    k = hand.motor_kp
+    command = float(np.mean(drive(grasp0.encoders)[held])) + hand.motor_torque / k
+
+    def energy(g: Any, pose: np.ndarray) -> float:
+        return spring_energy(g, command, k, held, _gravity(closer, g, pose))
+
     best = cur = (0.0, 0.0, 0.0)
-    f_best = f_cur = grasp0.energy
+    e_best = e_cur = e0 = energy(grasp0, pose0)
     g_best = g_cur = grasp0
-    floor = grasp0.encoders[1:].reshape(3, 2).sum(1)
-    t0 = T0_SHARE * hand.motor_torque * STEP_YAW
+    t0 = T0_SHARE * k * (hand.motor_torque / k) ** 2
     for i in range(ITERATIONS):
         frac = i / max(ITERATIONS - 1, 1)
         scale = STEP_FINAL**frac
@@ -106,39 +125,64 @@ def refine(
             cur[2] + rng.normal(0.0, STEP_YAW * scale),
         )
         pose = _moved(pose0, *cand)
-        if not closer.clear(pose):
-            continue  # the object would start inside an open finger: not reachable
-        g = closer.close(pose, hint=g_cur.encoders)
-        if any(
-            a != "none" and b == "none" for a, b in zip(grasp0.touching, g.touching, strict=True)
-        ):
-            continue  # a finger would close past the object: no longer a grasp of it
-        drive = g.encoders[1:].reshape(3, 2).sum(1)
-        if np.any(drive < floor - OPEN_TOL):
-            continue  # a finger would have to open: the worm drives cannot be back-driven
-        work = mu_mg * (math.hypot(cand[0], cand[1]) + rho * abs(cand[2]))
-        f = g.energy + work
-        if f <= f_cur or (temp > 0 and rng.uniform() < math.exp(-(f - f_cur) / temp)):
-            cur, f_cur, g_cur = cand, f, g
-            floor = np.maximum(floor, drive)  # how far each finger has closed so far
-            if f < f_best:
-                best, f_best, g_best = cand, f, g
-    work = mu_mg * (math.hypot(best[0], best[1]) + rho * abs(best[2]))
-    return _moved(pose0, *best), g_best, grasp0, work
+        g = _reach(closer, pose, grasp0, g_cur)
+        if g is None:
+            continue
+        e = energy(g, pose)
+        if e <= e_cur or (temp > 0 and rng.uniform() < math.exp(-(e - e_cur) / temp)):
+            cur, e_cur, g_cur = cand, e, g
+            if e < e_best:
+                best, e_best, g_best = cand, e, g
+    best, g_best, e_best = _descend(closer, pose0, grasp0, energy, best, g_best, e_best)
+    return _moved(pose0, *best), g_best, grasp0, e_best, e0
+
+
+def _descend(
+    closer: Any, pose0: np.ndarray, grasp0: Any, energy: Any, best: Any, g_best: Any, e: float
+) -> tuple[Any, Any, float]:
+    """Compass descent in (x, y) from the annealing's best: the annealing's random moves
+    leave a sample near, not at, its well's bottom, and the spread of the refined table
+    is that residual. Only lower energies are taken, so the guarantee holds."""
+    for step in DESCENT_STEPS:
+        for _ in range(DESCENT_MOVES):
+            moved = False
+            for dx, dy in ((step, 0.0), (-step, 0.0), (0.0, step), (0.0, -step)):
+                cand = (best[0] + dx, best[1] + dy, best[2])
+                g = _reach(closer, _moved(pose0, *cand), grasp0, g_best)
+                if g is not None and (en := energy(g, _moved(pose0, *cand))) < e:
+                    best, g_best, e, moved = cand, g, en, True
+                    break
+            if not moved:
+                break
+    return best, g_best, e
+
+
+def _reach(closer: Any, pose: np.ndarray, grasp0: Any, near: Any) -> Any:
+    """The fingers of ``grasp0`` following the object to ``pose``, or ``None`` where the
+    move is refused (the object inside an open finger, a held link inside it, or a
+    finger that touched it closing past it)."""
+    if not closer.clear(pose):
+        return None
+    g = closer.follow(pose, grasp0, hint=near.encoders)
+    if g is None or any(
+        a != "none" and b == "none" for a, b in zip(grasp0.touching, g.touching, strict=True)
+    ):
+        return None
+    return g
 
 
 def sample(spec: TableSpec, sample_id: int, *, rng: np.random.Generator) -> dict[str, Any]:
     """One refined Barrett grasp-table row (``encoders_before``: the kinematic ones)."""
     pose0, label, clear = draw_start(spec, rng=rng, offset_radius=spec.sampler.position_radius)
-    pose, grasp, grasp0, work = refine(spec, pose0, rng=rng)
+    pose, grasp, grasp0, e, e0 = refine(spec, pose0, rng=rng)
     row = kinematic_row(spec, pose, label, clear, grasp)
+    row["energy"] = float(e)
     res = barrett_of(spec).encoder_resolution
     before = np.round(grasp0.encoders / res) * res if res > 0 else grasp0.encoders
     row["encoders_before"] = [float(v) for v in before]
     record = json.loads(row["record"])
     record |= {
-        "energy_before": float(grasp0.energy),
-        "friction_work": float(work),
+        "energy_before": float(e0),
         "object_pose_before": [float(v) for v in pose0],
     }
     row["record"] = json.dumps(record, sort_keys=True)
