@@ -16,9 +16,10 @@ close to where its fingers met the object (the mean first-contact drive closure
 ``L_k = prox_k + dist_k`` of the kinematic sample) plus the stall lag
 ``motor_torque / motor_kp``. A finger pushed open presses harder, so the fingers'
 equilibrium centres the object between them, unlike constant-torque motors (two fingers
-against one push the object off). Friction is dissipative, not energy: it makes the
+against one push the object off). Each finger keeps its TorqueSwitch state while it
+follows (``KinematicCloser.follow``). Friction is dissipative, not energy: it makes the
 descent a short one into the nearest well (small steps, a temperature that falls to
-zero), it does not add a term.
+zero, then a compass descent), it does not add a term.
 
 Moves are refused that would let a finger that touched the object close past it (the
 hand would no longer hold it) or that start the object inside an open finger. Because
