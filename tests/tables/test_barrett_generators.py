@@ -72,15 +72,19 @@ def test_spring_energy_is_its_definition() -> None:
     held = np.array([True, True, False])
     e = barrett_refine.spring_energy(g, 0.3, 30.0, held, 0.5)
     assert abs(e - (0.5 * 30.0 * ((0.3 - 0.13) ** 2 + (0.3 - 0.25) ** 2) + 0.5)) < 1e-12
+    # The motors settled at their stall: K/2 sum (L - mean L)^2 - n tau mean L - n tau^2/2K.
+    e = barrett_refine.settled_energy(g, 30.0, 1.0, held, 0.5)
+    want = 0.5 * 30.0 * 2 * 0.06**2 - 2 * 1.0 * 0.19 - 2 * 1.0**2 / (2 * 30.0) + 0.5
+    assert abs(e - want) < 1e-12
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_refinement_collapses_offset_upright_grasps(seed: int) -> None:
     """Five kinematic grasps of the upright mug, each offset uniformly in a 10 mm disk
     with a uniform yaw, no TorqueSwitch trip at the start (one basin: a trip is a state
-    the refinement keeps): refined, their encoder spread shrinks by at least 2x. Measured
-    7.1x, 2.6x and 5.1x on these seeds (docs/derivations/barrett-refine.md); the
-    issue's 5x is not met on every seed, and the bound says so."""
+    the refinement keeps): refined, their encoder spread shrinks by at least 5x, the
+    issue's target. Measured 8.7x, 6.3x and 9.1x on these seeds, 5.5x on seed 4
+    (docs/derivations/barrett-refine.md)."""
     from simplehands.localize.clusters import rms_spread
 
     spec = _spec("barrett-refine")
@@ -100,7 +104,7 @@ def test_refinement_collapses_offset_upright_grasps(seed: int) -> None:
         before.append(g0.encoders)
         after.append(g.encoders)
     shrink = rms_spread(np.array(before)) / rms_spread(np.array(after))
-    assert shrink >= 2.0, shrink
+    assert shrink >= 5.0, shrink
 
 
 def test_kinematic_and_refine_start_from_the_same_sample() -> None:

@@ -8,18 +8,20 @@ annealing moves the object on the table (x, y and yaw; it keeps its resting face
 fingers re-closing onto it at every pose (they follow the object and stay in contact),
 to lower
 
-    E(q) = sum_k K/2 (c - L_k(q))^2 + m g z_com(q).
+    E(q) = min_c [ sum_k K/2 (c - L_k(q))^2 - n tau c ] + m g z_com(q)
+         = K/2 sum_k (L_k - mean L)^2 - n tau mean L + const + m g z_com(q).
 
-The stiff position-controlled finger motors are springs of stiffness K (``motor_kp``)
-about one commanded closure c, the same for the three fingers: the hand is told to
-close to where its fingers met the object (the mean first-contact drive closure
-``L_k = prox_k + dist_k`` of the kinematic sample) plus the stall lag
-``motor_torque / motor_kp``. A finger pushed open presses harder, so the fingers'
-equilibrium centres the object between them, unlike constant-torque motors (two fingers
-against one push the object off). Each finger keeps its TorqueSwitch state while it
-follows (``KinematicCloser.follow``). Friction is dissipative, not energy: it makes the
-descent a short one into the nearest well (small steps, a temperature that falls to
-zero, then a compass descent), it does not add a term.
+The stiff position-controlled finger motors are springs of stiffness K (``motor_kp``) on
+the drive tendons ``L_k = prox_k + dist_k`` about one commanded closure c for the n
+touching fingers, and the command settles where the springs balance the stall torque
+tau (``motor_torque``): ``c = mean L + tau / K``, the lead at which a stalled motor
+stops. A finger pushed open presses harder, so the equilibrium centres the object
+between the fingers, unlike constant-torque motors (two fingers against one push the
+object off), and it does not depend on where the sample started. Each finger keeps its
+TorqueSwitch state while it follows (``KinematicCloser.follow``). Friction is
+dissipative, not energy: it makes the descent a short one into the nearest well (small
+steps, a temperature that falls to zero, then a compass descent, and a slide of at
+most ``MAX_SLIDE``); it adds no term.
 
 Moves are refused that would let a finger that touched the object close past it (the
 hand would no longer hold it) or that start the object inside an open finger. Because
@@ -52,6 +54,11 @@ T0_SHARE = 0.2
 #: no neighbour is lower, and at most this many moves per step size.
 DESCENT_STEPS = (1e-3, 5e-4, 2.5e-4, 1.25e-4)
 DESCENT_MOVES = 12
+#: The farthest the object may slide from its kinematic pose (m), the radius of the
+#: kinematic samples' offsets: the refinement perturbs a sample into its nearest well.
+#: (measured) Without it one upright start in five slid 24 mm, out between fingers 1
+#: and 2, into a deeper well far from the table's region.
+MAX_SLIDE = 0.01
 
 
 def _moved(pose0: np.ndarray, dx: float, dy: float, dyaw: float) -> np.ndarray:
@@ -74,10 +81,21 @@ def spring_energy(
 ) -> float:
     """``sum_k K/2 (c - L_k)^2`` over the fingers ``held`` plus the object's gravity
     (J); ``gravity`` is the object's ``m g z_com`` part of the closer's energy."""
-    # One-sided: a finger whose contact lies beyond the command rests short of the
-    # object and pushes with nothing.
     gap = command - drive(grasp.encoders)[held]
     return float(0.5 * stiffness * np.sum(gap**2) + gravity)
+
+
+def settled_energy(
+    grasp: Any, stiffness: float, torque: float, held: np.ndarray, gravity: float
+) -> float:
+    """:func:`spring_energy` at the command where the motors stall, ``c = mean(L) +
+    torque / stiffness`` over the fingers ``held``, less the motors' work ``n torque c``:
+    ``K/2 sum_k (L_k - mean L)^2 - n torque mean(L)`` plus constants and gravity (J)."""
+    d = drive(grasp.encoders)[held]
+    n, mean = len(d), float(np.mean(d))
+    lag = torque / stiffness
+    command = mean + lag
+    return spring_energy(grasp, command, stiffness, held, gravity) - n * torque * command
 
 
 def _gravity(closer: Any, grasp: Any, pose: np.ndarray) -> float:
@@ -107,10 +125,9 @@ def refine(
         e0 = _gravity(closer, grasp0, pose0)
         return pose0, grasp0, grasp0, e0, e0
     k = hand.motor_kp
-    command = float(np.mean(drive(grasp0.encoders)[held])) + hand.motor_torque / k
 
     def energy(g: Any, pose: np.ndarray) -> float:
-        return spring_energy(g, command, k, held, _gravity(closer, g, pose))
+        return settled_energy(g, k, hand.motor_torque, held, _gravity(closer, g, pose))
 
     best = cur = (0.0, 0.0, 0.0)
     e_best = e_cur = e0 = energy(grasp0, pose0)
@@ -125,6 +142,8 @@ def refine(
             cur[1] + rng.normal(0.0, STEP_XY * scale),
             cur[2] + rng.normal(0.0, STEP_YAW * scale),
         )
+        if math.hypot(cand[0], cand[1]) > MAX_SLIDE:
+            continue
         pose = _moved(pose0, *cand)
         g = _reach(closer, pose, grasp0, g_cur)
         if g is None:
@@ -149,6 +168,8 @@ def _descend(
             moved = False
             for dx, dy in ((step, 0.0), (-step, 0.0), (0.0, step), (0.0, -step)):
                 cand = (best[0] + dx, best[1] + dy, best[2])
+                if math.hypot(cand[0], cand[1]) > MAX_SLIDE:
+                    continue
                 g = _reach(closer, _moved(pose0, *cand), grasp0, g_best)
                 if g is not None and (en := energy(g, _moved(pose0, *cand))) < e:
                     best, g_best, e, moved = cand, g, en, True
