@@ -116,6 +116,32 @@ def fig10_file(
     return {"out": str(out_file), **report.to_dict(), "snapshots": note}
 
 
+def basin_shrink(
+    records: list[dict[str, Any]], before: Any, after: Any, *, min_size: int = 3
+) -> dict[str, Any]:
+    """Within-basin shrink of a refined table: rows share a basin when they started in
+    the same rest (the body axis that points down, to 0.1) with the same TorqueSwitch
+    state. Groups of at least ``min_size`` rows; size-weighted RMS spread before over
+    after (docs/derivations/barrett-refine.md)."""
+    from simplehands.geometry.rotations import quat_conjugate, quat_rotate
+    from simplehands.localize.clusters import rms_spread
+
+    keys = []
+    for r in records:
+        q = r.get("object_pose_before", [math.nan] * 7)[3:]
+        down = np.round(quat_rotate(quat_conjugate(q), [0.0, 0.0, -1.0]), 1) + 0.0
+        keys.append(f"{down.tolist()} {[bool(b) for b in r.get('broke_away', [])]}")
+    groups, num, den = [], 0.0, 0.0
+    for key in sorted(set(keys)):
+        member = np.array([k == key for k in keys])
+        if member.sum() < min_size:
+            continue
+        s0, s1 = rms_spread(before[member]), rms_spread(after[member])
+        groups.append({"basin": key, "size": int(member.sum()), "before": s0, "after": s1})
+        num, den = num + member.sum() * s0**2, den + member.sum() * s1**2
+    return {"shrink": math.sqrt(num / den) if den > 0 else math.nan, "basins": groups}
+
+
 def _pose_error_mm(pred: Any, true: Any) -> Any:
     return 1e3 * np.linalg.norm(np.asarray(pred)[:, :3] - np.asarray(true)[:, :3], axis=1)
 
@@ -313,6 +339,7 @@ def reproduce(
             "kinematic_clusters": per_cluster,
             "kinematic_outliers": len(rep11.outliers),
             "shrink": shrink,
+            "shrink_by_basin": basin_shrink(rec_ref, before, after),
             "energy_raised": raised,
             "mean_energy_change_J": float(np.nanmean(energy - energy0)),
         },
