@@ -139,3 +139,42 @@ def test_a_mesh_object_runs_through_the_dynamic_generator(tmp_path) -> None:  # 
     row = barrett_dynamic.sample(spec, 0, rng=sample_rng(0, 0))
     assert row["status"] == "ok" and len(row["encoders"]) == 7
     assert json.loads(row["record"])["resting_pose"] in ("upright", "inverted", "side")
+
+
+def test_a_broken_millimetre_mug_mesh_runs_the_fig10_pipeline(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """``mesh:PATH`` end to end from the CLI: the mug exported as its convex parts in one
+    STL, in millimetres (``scale = 0.001``), with duplicate vertices and a hole. It is
+    warned about, not refused; the table builds and ``localize clusters`` reads it.
+    CoACD (minutes on 2 cores: docs/guide/section3.md) is replaced by the mug's exact
+    parts, which cover the same solid."""
+    import trimesh
+    from click.testing import CliRunner
+
+    from simplehands.cli.main import cli
+    from simplehands.errors import SimpleHandsWarning
+    from simplehands.geometry import mesh as mesh_module
+
+    mug = make_object("mug")
+    parts = tuple(np.asarray(s.vertices, dtype=np.float64) for s in mug.shapes())
+    hulls = [trimesh.Trimesh(vertices=p).convex_hull for p in parts]
+    joined = trimesh.util.concatenate(hulls)
+    broken = trimesh.Trimesh(joined.vertices * 1000.0, joined.faces[2:], process=False)
+    path = tmp_path / "mug_mm.stl"
+    broken.export(path)
+    monkeypatch.setattr(mesh_module, "_convex_parts", lambda *a, **k: parts)
+    config = tmp_path / "mesh.toml"
+    config.write_text(f'objects = "mesh:{path}"\n[object_overrides]\nscale = 0.001\n')
+    out = tmp_path / "t"
+    with pytest.warns(SimpleHandsWarning, match="not closed"):  # warned, not refused
+        run = CliRunner().invoke(
+            cli,
+            [
+                *("table", "build", str(config), "--hand", "barrett", "--samples", "3"),
+                *("--workers", "0", "--quiet", "--out", str(out)),
+            ],
+        )
+    assert run.exit_code == 0, run.output
+    got = CliRunner().invoke(cli, ["localize", "clusters", str(out), "--json"])
+    assert got.exit_code == 0, got.output
+    report = json.loads(got.output[got.output.index("{") :])
+    assert sum(c["size"] for c in report["clusters"]) + len(report["outliers"]) == 3

@@ -187,7 +187,10 @@ def cluster_table(
         if min_cluster_size is None
         else min_cluster_size
     )
-    if isinstance(mcs, bool) or not isinstance(mcs, int) or not 2 <= mcs <= max(2, n):
+    # The default may exceed a tiny table (fewer rows than the floor: all noise below);
+    # a size the user gave must fit the table.
+    bad = isinstance(mcs, bool) or not isinstance(mcs, int) or not 2 <= mcs <= max(2, n)
+    if min_cluster_size is not None and bad:
         raise ParameterError("min_cluster_size", mcs, f"an integer in [2, {max(2, n)}]")
     labels = np.full(len(ids), -1, dtype=np.int64)
     if n >= mcs:
