@@ -27,9 +27,13 @@ from numpy.typing import NDArray
 
 from simplehands.errors import ParameterError
 
-#: Default smallest cluster: a tenth of the table, at least 5 grasps. HDBSCAN merges
-#: groups smaller than this into their neighbours or leaves them as noise.
-MIN_CLUSTER_SHARE = 0.1
+#: Default smallest cluster: a twentieth of the table, at least 5 grasps. HDBSCAN merges
+#: groups smaller than this into their neighbours or leaves them as noise. (measured) A
+#: tenth was too coarse: on a 60-grasp mug table, 5 side grasps whose third finger had
+#: wrapped after a TorqueSwitch trip form a tight group of their own, and with 6 as the
+#: smallest cluster HDBSCAN merged them into the upright cluster (purity 76 %);
+#: docs/guide/section3.md.
+MIN_CLUSTER_SHARE = 0.05
 MIN_CLUSTER_FLOOR = 5
 
 
@@ -159,7 +163,7 @@ def cluster_table(
     table : pyarrow.Table
         A grasp table (``simplehands.tables.storage.load``), any hand.
     min_cluster_size : int, optional
-        HDBSCAN's smallest cluster; default ``max(5, 10 % of the rows)``.
+        HDBSCAN's smallest cluster; default ``max(5, 5 % of the rows)``.
 
     Returns
     -------
@@ -183,7 +187,10 @@ def cluster_table(
         if min_cluster_size is None
         else min_cluster_size
     )
-    if isinstance(mcs, bool) or not isinstance(mcs, int) or not 2 <= mcs <= max(2, n):
+    # The default may exceed a tiny table (fewer rows than the floor: all noise below);
+    # a size the user gave must fit the table.
+    bad = isinstance(mcs, bool) or not isinstance(mcs, int) or not 2 <= mcs <= max(2, n)
+    if min_cluster_size is not None and bad:
         raise ParameterError("min_cluster_size", mcs, f"an integer in [2, {max(2, n)}]")
     labels = np.full(len(ids), -1, dtype=np.int64)
     if n >= mcs:
