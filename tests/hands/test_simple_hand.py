@@ -105,3 +105,34 @@ def test_finger_kinematics_match_the_closed_form() -> None:
             hand.finger_length * math.cos(th),
         ]
         np.testing.assert_allclose(tip_h, expected, atol=KINEMATICS_TOL)
+
+
+#: Hand digests (``tables.generators.common.hand_digest``) measured before ``Coupling``
+#: became a StrEnum: the enum must leave every table's hand digest as it was.
+DIGESTS_BEFORE_ENUM = {
+    "default": "77b3308e8f32fac5",
+    "bin_hand": "01a42c0c4b7fc721",
+    "stall": "82c6d8e54eba4f30",
+    "three-spring": "de0c7dc773bc254c",
+}
+
+
+def test_coupling_enum_keeps_plain_strings_and_digests() -> None:
+    from simplehands.hands import Coupling, bin_hand
+    from simplehands.tables.generators.common import hand_digest
+
+    hands = {
+        "default": SimpleHandSpec(),
+        "bin_hand": bin_hand(),
+        "stall": SimpleHandSpec(coupling="stall"),
+        "three-spring": SimpleHandSpec(coupling=Coupling.THREE_SPRING),
+    }
+    assert {k: hand_digest(h) for k, h in hands.items()} == DIGESTS_BEFORE_ENUM
+    for h in hands.values():
+        assert isinstance(h.coupling, Coupling)
+        assert type(h.to_dict()["coupling"]) is str
+        assert SimpleHandSpec.from_dict(h.to_dict()) == h
+    assert SimpleHandSpec(coupling="stall") == SimpleHandSpec(coupling=Coupling.STALL)
+    assert COUPLINGS == tuple(Coupling) == ("four-spring", "stall", "three-spring")
+    with pytest.raises(ParameterError, match="coupling"):
+        SimpleHandSpec(coupling="five-spring")

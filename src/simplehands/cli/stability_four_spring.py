@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
 
 from simplehands.cli.output import emit, json_option
 from simplehands.cli.stability_disk import check_plot_path
+
+if TYPE_CHECKING:
+    from simplehands.stability.four_spring import FourSpringHand
 
 
 @click.command("four-spring")
@@ -62,9 +66,7 @@ def four_spring(
     n = check_int_range("--fingers", fingers, 2, MAX_FINGERS)
     check_plot_path(plot)
 
-    import numpy as np
-
-    from simplehands.stability.four_spring import FourSpringHand, center_stability, potential
+    from simplehands.stability.four_spring import FourSpringHand, center_stability
     from simplehands.stability.sphere import crossover_ratio
 
     if palm_radius is None:
@@ -88,26 +90,7 @@ def four_spring(
         **c.to_dict(),
     }
     if plot is not None:
-        import matplotlib.pyplot as plt
-
-        from simplehands._atomic import save_figure_atomic
-        from simplehands.plots.four_spring import plot_fig8
-
-        half = 0.9 * min(radius, palm_radius - radius) if palm_radius > radius else 0.9 * radius
-        t = np.linspace(-half, half, 101)
-        x, y = np.meshgrid(t, t)
-        v = potential(hand, np.stack([x, y], axis=-1))
-        fig = plot_fig8(
-            x,
-            y,
-            v,
-            levels=14,
-            pivots=hand.layout.pivots,
-            title=f"sphere r = {radius:g}, palm R = {palm_radius:.4g}, k_f = {finger_k:g}, "
-            f"k_m = {motor_k:g}",
-        )
-        save_figure_atomic(fig, plot)
-        plt.close(fig)
+        _write_fig8(hand, plot, radius, palm_radius, finger_k=finger_k, motor_k=motor_k)
         result["plot"] = str(plot)
     lam = c.eigenvalues
     summary = (
@@ -120,3 +103,38 @@ def four_spring(
     if plot is not None:
         summary += f"\nplot: {plot}"
     emit(result, as_json, summary=summary)
+
+
+def _write_fig8(
+    hand: FourSpringHand,
+    plot: Path,
+    radius: float,
+    palm_radius: float,
+    *,
+    finger_k: float,
+    motor_k: float,
+) -> None:
+    """Write Fig. 8 (the potential around the centred sphere) of ``hand`` to ``plot``;
+    the other arguments are the command's options, for the title."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from simplehands._atomic import save_figure_atomic
+    from simplehands.plots.four_spring import plot_fig8
+    from simplehands.stability.four_spring import potential
+
+    half = 0.9 * min(radius, palm_radius - radius) if palm_radius > radius else 0.9 * radius
+    t = np.linspace(-half, half, 101)
+    x, y = np.meshgrid(t, t)
+    v = potential(hand, np.stack([x, y], axis=-1))
+    fig = plot_fig8(
+        x,
+        y,
+        v,
+        levels=14,
+        pivots=hand.layout.pivots,
+        title=f"sphere r = {radius:g}, palm R = {palm_radius:.4g}, k_f = {finger_k:g}, "
+        f"k_m = {motor_k:g}",
+    )
+    save_figure_atomic(fig, plot)
+    plt.close(fig)

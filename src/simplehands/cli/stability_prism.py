@@ -7,11 +7,14 @@ angles in radians in ``--json`` and degrees in the summary; k = 1.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
 from simplehands.cli.output import emit, json_option
+
+if TYPE_CHECKING:
+    from simplehands.stability.prism_minima import MinimaSearch
 
 
 def parse_vertices(text: str) -> list[tuple[float, float]]:
@@ -80,8 +83,6 @@ def prism(
     as_json: bool,
 ) -> None:
     """Every stable pose of a convex prism on the palm, face up and turned over."""
-    import math
-
     import numpy as np
 
     from simplehands._atomic import check_figure_path
@@ -128,6 +129,16 @@ def prism(
         plt.close(fig)
         result["plot"] = str(plot_path)
         result["well"] = well
+    emit(result, as_json, summary=_prism_summary(search, starts, seed, plot_path))
+
+
+def _prism_summary(search: MinimaSearch, starts: int, seed: int, plot_path: Path | None) -> str:
+    """The text summary of :func:`prism`: one line per minimum, the mirror pairs and
+    what became of the starts."""
+    import math
+
+    from simplehands.stability.prism_minima import mirror_pairs
+
     lines = [
         f"{len(search.minima)} stable poses in {len(search.orbits)} orbit(s) of the"
         f" 3-fold rotation ({starts} starts per face, seed {seed}):",
@@ -153,7 +164,7 @@ def prism(
         )
     if plot_path is not None:
         lines.append(f"wrote {plot_path}")
-    emit(result, as_json, summary="\n".join(lines))
+    return "\n".join(lines)
 
 
 @click.command()

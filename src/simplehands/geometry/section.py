@@ -177,8 +177,31 @@ def ray_entry(
     s_out = np.min(np.where(leaving, cross, np.inf), axis=-1)
     hit = (s_in <= s_out) & (s_out >= 0.0) & ~outside_parallel
     edge = np.argmax(np.where(entering, cross, -np.inf), axis=-1)
+    at_vertex = _entry_at_vertex(polygon, q, p, u, hit, s_in)
+    grad, hess = _entry_derivatives(n, jn, a, w, u, edge, hit, s_in)
+    return RayEntry(
+        s=np.where(hit, s_in, np.nan),
+        s_exit=np.where(hit, s_out, np.nan),
+        hit=hit,
+        edge=np.where(hit, edge, -1).astype(np.int64),
+        at_vertex=at_vertex,
+        grad=grad,
+        hess=hess,
+    )
+
+
+def _entry_at_vertex(
+    polygon: ConvexPolygon,
+    q: NDArray[np.float64],
+    p: NDArray[np.float64],
+    u: NDArray[np.float64],
+    hit: NDArray[np.bool_],
+    s_in: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """Whether each ray of :func:`ray_entry` enters at a vertex (two entry edges tie,
+    or the ray grazes a corner): its entry point within ``VERTEX_RTOL`` (relative to
+    the scene's size) of a posed vertex. Shapes as in :func:`ray_entry`."""
     scale = 1.0 + float(np.max(np.abs(polygon.vertices))) + float(np.max(np.abs(p)))
-    # The entry point is a vertex (two entry edges tie, or the ray grazes a corner).
     cz, sz = np.cos(q[..., None, 2]), np.sin(q[..., None, 2])
     vb = polygon.vertices
     vx = q[..., None, 0] + cz * vb[:, 0] - sz * vb[:, 1]  # (..., E)
@@ -187,14 +210,31 @@ def ray_entry(
     ex = p[:, 0] + s_fin * u[:, 0]  # (..., N) entry points
     ey = p[:, 1] + s_fin * u[:, 1]
     gap = np.hypot(ex[..., None] - vx[..., None, :], ey[..., None] - vy[..., None, :])
-    at_vertex = hit & (np.min(gap, axis=-1) <= VERTEX_RTOL * scale)
+    return np.asarray(hit & (np.min(gap, axis=-1) <= VERTEX_RTOL * scale))
 
+
+def _entry_derivatives(
+    n: NDArray[np.float64],
+    jn: NDArray[np.float64],
+    a: NDArray[np.float64],
+    w: NDArray[np.float64],
+    u: NDArray[np.float64],
+    edge: NDArray[np.intp],
+    hit: NDArray[np.bool_],
+    s_in: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Gradient (..., N, 3) and Hessian (..., N, 3, 3) of the entry distance over the
+    pose ``(x, y, psi)`` on each ray's entry ``edge``; zero where the ray misses.
+
+    ``n``, ``jn`` are the rotated edge normals and their derivative (..., 1, E, 2),
+    ``a`` = n.u (..., N, E) and ``w`` the pivots relative to the body origin
+    (..., N, 1, 2), as in :func:`ray_entry`.
+    """
     take = edge[..., None, None]
     n_e = np.take_along_axis(n, take, axis=-2)[..., 0, :]
     jn_e = np.take_along_axis(np.broadcast_to(jn, n.shape), take, axis=-2)[..., 0, :]
     a_e = np.take_along_axis(a, edge[..., None], axis=-1)[..., 0]
     w_e = np.broadcast_to(w[..., 0, :], n_e.shape)
-    s = np.where(hit, s_in, np.nan)
     s0 = np.where(hit, s_in, 0.0)
     a_safe = np.where(hit, a_e, -1.0)
     # Closed form on one edge (docs/derivations/prism.md, "entry distance"):
@@ -207,21 +247,13 @@ def ray_entry(
     s_tpsi = (jn_e - s_t * da[..., None]) / a_safe[..., None]
     s_psipsi = (ddb - 2.0 * s_psi * da + s0 * a_safe) / a_safe
     grad = np.concatenate([s_t, s_psi[..., None]], axis=-1)
-    hess = np.zeros((*s.shape, 3, 3))
+    hess = np.zeros((*s0.shape, 3, 3))
     hess[..., :2, 2] = s_tpsi
     hess[..., 2, :2] = s_tpsi
     hess[..., 2, 2] = s_psipsi
     grad = np.where(hit[..., None], grad, 0.0)
     hess = np.where(hit[..., None, None], hess, 0.0)
-    return RayEntry(
-        s=s,
-        s_exit=np.where(hit, s_out, np.nan),
-        hit=hit,
-        edge=np.where(hit, edge, -1).astype(np.int64),
-        at_vertex=at_vertex,
-        grad=grad,
-        hess=hess,
-    )
+    return grad, hess
 
 
 def posed_vertices(polygon: ConvexPolygon, pose: ArrayLike) -> NDArray[np.float64]:

@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from simplehands.hands.simple_hand import SimpleHandSpec
+from simplehands.hands.simple_hand import Coupling, SimpleHandSpec
 
 #: Names the simulation layer looks up.
 PALM_BODY = "palm"
@@ -159,7 +159,7 @@ def hand_mjcf(
           </body>""")
 
     shaft = ""
-    if s.coupling != "three-spring":
+    if s.coupling != Coupling.THREE_SPRING:
         shaft = f"""
           <!-- The single actuator coordinate of Sec. 2.2: a motor shaft the finger springs
                pull against. -->
@@ -189,7 +189,7 @@ def hand_mjcf(
     </body>"""
 
     tendons = ""
-    if s.coupling != "three-spring":
+    if s.coupling != Coupling.THREE_SPRING:
         # A fixed tendon of length theta_i - shaft with a zero-length spring is the
         # finger spring between finger i and the shared actuator coordinate.
         tendons = "".join(
@@ -212,13 +212,13 @@ def hand_mjcf(
                  forcerange="{_vec(-s.wrist_force, s.wrist_force)}"/>
     <intvelocity name="wrist_yaw" joint="wrist_yaw" kp="20" kv="0.5" actrange="-100 100"
                  forcerange="-5 5"/>"""
-    if s.coupling == "four-spring":
+    if s.coupling == Coupling.FOUR_SPRING:
         close = f"""
     <!-- Sec. 2.2's soft actuator spring k_m; its offset ramps to the very large
          motor_offset, so the shaft torque barely changes over the fingers' travel. -->
     <intvelocity name="close" joint="{SHAFT_JOINT}" kp="{_f(s.motor_stiffness)}"
                  actrange="{_vec(s.open_angle, s.motor_offset)}"/>"""
-    elif s.coupling == "stall":
+    elif s.coupling == Coupling.STALL:
         close = f"""
     <!-- A stiff shaft servo (kp 5 N m/rad, tuned for the 2 ms step) whose torque saturates
          at stall_torque: it stalls there once the fingers are blocked. -->
@@ -252,15 +252,15 @@ def hand_mjcf(
 
 def close_actuators(spec: SimpleHandSpec) -> tuple[str, ...]:
     """Names of the actuators whose integrated command closes the hand."""
-    if spec.coupling == "three-spring":
+    if spec.coupling == Coupling.THREE_SPRING:
         return tuple(f"close_{i}" for i in range(spec.n_fingers))
     return ("close",)
 
 
 def close_target(spec: SimpleHandSpec) -> float:
     """Final command of the closing actuators (rad)."""
-    if spec.coupling == "four-spring":
+    if spec.coupling == Coupling.FOUR_SPRING:
         return spec.motor_offset
-    if spec.coupling == "stall":
+    if spec.coupling == Coupling.STALL:
         return spec.open_angle + 4.0 * math.pi
     return spec.finger_offset

@@ -30,6 +30,7 @@ from __future__ import annotations
 import math
 import tomllib
 from dataclasses import asdict, dataclass, fields
+from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
@@ -43,7 +44,22 @@ from simplehands.errors import (
     check_range,
 )
 
-COUPLINGS = ("four-spring", "stall", "three-spring")
+
+class Coupling(StrEnum):
+    """How the fingers are coupled to the one actuator (module docstring).
+
+    Each member *is* its string (``Coupling.STALL == "stall"``), so hand specs, their
+    dicts and TOML hold the same strings as before; :meth:`SimpleHandSpec.to_dict`
+    writes the plain ``str``, so hand digests are unchanged.
+    """
+
+    FOUR_SPRING = "four-spring"
+    STALL = "stall"
+    THREE_SPRING = "three-spring"
+
+
+#: The coupling names, as plain strings (``Coupling`` order).
+COUPLINGS = tuple(c.value for c in Coupling)
 
 #: Large offsets (Sec. 2): the finger springs would close the fingers onto the palm.
 LARGE_OFFSET = 0.5 * math.pi
@@ -65,8 +81,9 @@ class SimpleHandSpec:
         rho: radius of the cylindrical fingers.
     finger_length : float, m
         Pivot to fingertip.
-    coupling : str
-        ``four-spring``, ``stall`` or ``three-spring`` (module docstring).
+    coupling : Coupling or str
+        ``four-spring``, ``stall`` or ``three-spring`` (module docstring); stored as
+        a :class:`Coupling`.
     finger_stiffness : float, N m/rad
         k_f of every finger spring.
     motor_stiffness : float, N m/rad
@@ -104,7 +121,7 @@ class SimpleHandSpec:
     palm_thickness: float = 0.01  # (real)
     finger_radius: float = 0.005  # (real) 1 cm rods; rho/R = 0.1
     finger_length: float = 0.08  # (tuned) reaches under a sphere of r <= 0.8 R
-    coupling: str = "four-spring"  # (paper) Sec. 2.2, the design the paper adopts
+    coupling: str = Coupling.FOUR_SPRING  # (paper) Sec. 2.2, the design the paper adopts
     finger_stiffness: float = 0.5  # (paper ratio, real scale) k_f = 10 k_m as in Fig. 8
     motor_stiffness: float = 0.05  # (paper) Fig. 8: finger springs ten times stiffer
     motor_offset: float = 4.0 * math.pi  # (paper) "very large offset"; (tuned) magnitude
@@ -144,6 +161,7 @@ class SimpleHandSpec:
         object.__setattr__(self, "n_fingers", int(self.n_fingers))
         if self.coupling not in COUPLINGS:
             raise ParameterError("coupling", self.coupling, f"one of {', '.join(COUPLINGS)}")
+        object.__setattr__(self, "coupling", Coupling(self.coupling))
         if self.finger_radius >= 0.5 * self.palm_radius:
             raise ParameterError(
                 "finger_radius",
@@ -184,7 +202,7 @@ class SimpleHandSpec:
     # ------------------------------------------------------------ round trips
     def to_dict(self) -> dict[str, Any]:
         """Plain-type dict (SI, rad) that :meth:`from_dict` reads back."""
-        return asdict(self)
+        return asdict(self) | {"coupling": str(self.coupling)}
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> SimpleHandSpec:

@@ -4,7 +4,9 @@
 times: (hand spec, scene spec, episode spec, rng) in, a frozen
 :class:`~simplehands.sim.outcome.GraspOutcome` out. The compiled model is cached per
 (hand, scene) (``sim.physics.compile_model``), so a batch compiles once; a diverged
-simulation becomes ``status="diverged"``, never an exception.
+simulation becomes ``status="diverged"``, never an exception. Its settings,
+:class:`EpisodeSpec` and :func:`bin_episode`, live in :mod:`simplehands.sim.episode_spec`
+and are importable from here too.
 """
 
 from __future__ import annotations
@@ -14,101 +16,35 @@ import math
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import Any
 
 import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from simplehands.errors import (
-    ParameterError,
-    check_finite,
-    check_int_range,
-    check_nonnegative,
-    check_positive,
-)
 from simplehands.hands.simple_hand import SimpleHandSpec
+from simplehands.sim.episode_spec import EpisodeSpec, bin_episode
 from simplehands.sim.outcome import GraspOutcome
 from simplehands.sim.physics import Physics, compile_model
 from simplehands.sim.prep import drop_objects, hover_height, hover_over_pile, shake_bin, sweep_bin
 from simplehands.sim.runner import Diverged, Runner
 from simplehands.sim.scene import SceneLayout, SceneSpec, scene_mjcf
-from simplehands.sim.settle import SettleCriteria, SettleDetector
+from simplehands.sim.settle import SettleDetector
 
-
-@dataclass(frozen=True, slots=True)
-class EpisodeSpec:
-    """How a grasp episode is run.
-
-    Parameters
-    ----------
-    reach_speed : float, m/s
-        Approach speed of the palm-down hand.
-    press : float, m
-        After the first contact the approach target goes this far past it, so the
-        force-limited wrist pushes with its full ``wrist_force``.
-    lift_height, lift_speed : float, m and m/s
-        The withdraw.
-    settle : SettleCriteria
-        The quasi-static detector, used after the close and after the withdraw.
-    chunk_steps : int
-        MuJoCo steps between controller actions (10 x 2 ms).
-    penetration_tol : float, m
-        Interpenetration deeper than this is a divergence.
-    bin_settle_time : float, s
-        How long dropped bin objects fall and settle before the grasp.
-    shake, sweep : bool
-        Preparatory actions of Sec. 1.1 (bin scene only).
-    reach_depth : float, m, optional
-        Reach down to this palm height (world z) whatever is touched on the way, the
-        force-limited wrist yielding where it is blocked; ``None`` stops at the first
-        contact.
-    grasp_xy : (2,) float, m, optional
-        World (x, y) of the palm centre for the blind grasp of :func:`run_grasp`;
-        ``None`` grasps where the preparation leaves the hand: above the object
-        (table), the bin centre, or the heap at the end of a sweep.
-    grasp_yaw : float, rad
-        Wrist yaw of the grasp (about world z).
-    sweep_grasp_offset : float, m
-        After a sweep, how far from the sweep's end toward the bin centre (+x) the
-        grasp of :func:`run_grasp` goes when ``grasp_xy`` is ``None``.
-    """
-
-    reach_speed: float = 0.2  # (real) a careful approach
-    press: float = 0.02  # (tuned) 20 mm x 1000 N/m saturates the 5 N wrist
-    lift_height: float = 0.1  # (real) clear of a 6 cm bin wall
-    lift_speed: float = 0.2  # (real)
-    settle: SettleCriteria = field(default_factory=SettleCriteria)
-    chunk_steps: int = 20  # (tuned) a 40 ms control period: ramps are integrated by MuJoCo
-    penetration_tol: float = 0.01  # (tuned) a dropped object dents the floor ~2 mm
-    bin_settle_time: float = 1.0  # (tuned) a 10-object drop stops bouncing in < 1 s
-    shake: bool = False
-    sweep: bool = False
-    reach_depth: float | None = None
-    grasp_xy: tuple[float, float] | None = None
-    grasp_yaw: float = 0.0
-    sweep_grasp_offset: float = 0.0  # (paper) Fig. 3: the grasp follows the sweep
-
-    def __post_init__(self) -> None:
-        for name in ("reach_speed", "lift_height", "lift_speed", "penetration_tol"):
-            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
-        for name in ("press", "bin_settle_time"):
-            object.__setattr__(self, name, check_nonnegative(name, getattr(self, name)))
-        object.__setattr__(self, "chunk_steps", check_int_range("chunk_steps", self.chunk_steps, 1))
-        if self.reach_depth is not None:
-            object.__setattr__(
-                self, "reach_depth", check_nonnegative("reach_depth", self.reach_depth)
-            )
-        if self.grasp_xy is not None:
-            xy = tuple(float(v) for v in self.grasp_xy)
-            if len(xy) != 2 or not all(math.isfinite(v) for v in xy):
-                raise ParameterError("grasp_xy", self.grasp_xy, "two finite numbers (m)")
-            object.__setattr__(self, "grasp_xy", xy)
-        object.__setattr__(self, "grasp_yaw", check_finite("grasp_yaw", self.grasp_yaw))
-        object.__setattr__(
-            self, "sweep_grasp_offset", check_finite("sweep_grasp_offset", self.sweep_grasp_offset)
-        )
+__all__ = [
+    "RELEASE_FALL",
+    "RELEASE_TIMEOUT",
+    "EpisodeSpec",
+    "bin_episode",
+    "clear_caches",
+    "close",
+    "held_objects",
+    "physics_for",
+    "reach",
+    "release",
+    "reopen",
+    "run_grasp",
+    "withdraw",
+]
 
 
 #: Physics objects by (hand, scene XML), per thread: a batch of episodes reuses one
@@ -436,17 +372,3 @@ def reopen(runner: Runner, ep: EpisodeSpec) -> None:
     runner.run_until(lambda: not ph.contacts()[0].any(), RELEASE_TIMEOUT)
     runner.run_for(RELEASE_FALL)
     ph.open_fingers_now()
-
-
-def bin_episode(**overrides: Any) -> EpisodeSpec:
-    """The episode that goes with :func:`simplehands.hands.simple_hand.bin_hand`.
-
-    The wrist aims the palm at ``reach_depth`` = 20 mm above the bin floor whatever it
-    touches on the way, so the light (force-limited) wrist settles the palm onto the
-    parts while the fingertips close along the floor (docs/derivations/capture.md);
-    after a sweep the grasp goes 20 mm in from the sweep's end. (tuned)
-    """
-    # (tuned, with the hand of bin_hand() in one random search, docs/derivations/
-    # capture.md) a 20 mm reach depth lets the light wrist settle the palm onto the
-    # parts; after a sweep the grasp goes 20 mm in from the sweep's end.
-    return EpisodeSpec(**{"reach_depth": 0.02, "sweep_grasp_offset": 0.02, **overrides})

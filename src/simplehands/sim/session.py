@@ -266,6 +266,7 @@ class BinSession:
         status, detail = "ok", ""
         closes = 0
         closed = np.full(self.hand.n_fingers, np.nan)
+        held = np.zeros(0, bool)  # set after the withdraw; unread after a divergence
         try:
             if self.broken:
                 raise Diverged("the bin diverged earlier")
@@ -293,7 +294,24 @@ class BinSession:
             status, detail = "diverged", str(exc)
         except mujoco.FatalError as exc:  # the engine gave up: a failed attempt
             status, detail = "diverged", f"MuJoCo error: {exc}"
-        n = ph.n_objects
+        return self._result(status, detail, at, (t0, s0), closed, closes, held, rng)
+
+    def _result(
+        self,
+        status: str,
+        detail: str,
+        at: tuple[float, float],
+        start: tuple[float, int],
+        closed: NDArray[np.float64],
+        closes: int,
+        held: NDArray[np.bool_],
+        rng: np.random.Generator,
+    ) -> Attempt:
+        """What :meth:`attempt` returns: NaN readings after a divergence (the session
+        is then :attr:`broken`), else the readings (encoders drawn from ``rng``) and the
+        truth. ``start`` is the simulated time (s) and step count when it began."""
+        ph, n = self.physics, self.physics.n_objects
+        sim_time, steps = ph.time - start[0], self.runner.steps - start[1]
         if status == "diverged":
             self.broken = True
             return Attempt(
@@ -304,8 +322,8 @@ class BinSession:
                 status=status,
                 detail=detail,
                 xy=at,
-                sim_time=ph.time - t0,
-                steps=runner.steps - s0,
+                sim_time=sim_time,
+                steps=steps,
                 closed_encoders=np.full(self.hand.n_fingers, np.nan),
                 closes=max(closes, 1),
             )
@@ -320,8 +338,8 @@ class BinSession:
             status=status,
             detail=detail,
             xy=at,
-            sim_time=ph.time - t0,
-            steps=runner.steps - s0,
+            sim_time=sim_time,
+            steps=steps,
             closed_encoders=closed,
             closes=closes,
         )

@@ -145,15 +145,7 @@ def descend(
             idx, xi, u, g = idx[keep], xi[keep], u[keep], g[keep]
         gn = np.hypot(g[:, 0], g[:, 1])
         step_t = np.minimum(t[idx], h_max / np.maximum(gn, 1e-300))
-        trial = xi - step_t[:, None] * g
-        out = ~in_domain(grasp, trial)
-        if heun:
-            # Heun's corrector (trapezoidal slope): second-order accurate paths, so
-            # the rim found by the descent moves as O(h^2) with the step, not O(h).
-            with np.errstate(invalid="ignore"):
-                g1 = potential_derivatives(grasp, np.where(out[:, None], xi, trial))[1]
-            trial = np.where(out[:, None], trial, xi - 0.5 * step_t[:, None] * (g + g1))
-            out = ~in_domain(grasp, trial)
+        trial, out = _trial_step(grasp, xi, g, step_t, heun=heun)
         u_trial = potential(grasp, trial)
         ok = ~out & (u_trial <= u - ARMIJO * step_t * gn * gn)
         # A full-length step that leaves D goes the way the flow does: the sphere
@@ -166,3 +158,25 @@ def descend(
         # Steps that shrink to nothing: a critical point that is not the centre.
         moving[idx[t[idx] * gn < 1e-14 * grasp.radius]] = False
     return status, x
+
+
+def _trial_step(
+    grasp: SphereGrasp,
+    xi: NDArray[np.float64],
+    g: NDArray[np.float64],
+    step_t: NDArray[np.float64],
+    *,
+    heun: bool,
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """One trial step of :func:`descend` from ``xi`` (m, 2) along ``-g`` for ``step_t``,
+    and which trials leave the domain D."""
+    trial = xi - step_t[:, None] * g
+    out = ~in_domain(grasp, trial)
+    if heun:
+        # Heun's corrector (trapezoidal slope): second-order accurate paths, so
+        # the rim found by the descent moves as O(h^2) with the step, not O(h).
+        with np.errstate(invalid="ignore"):
+            g1 = potential_derivatives(grasp, np.where(out[:, None], xi, trial))[1]
+        trial = np.where(out[:, None], trial, xi - 0.5 * step_t[:, None] * (g + g1))
+        out = ~in_domain(grasp, trial)
+    return trial, out

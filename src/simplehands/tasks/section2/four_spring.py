@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from simplehands.stability.four_spring import FourSpringHand
 
 #: Grid points per side of the Fig. 8 surface.
 GRID = 121
@@ -35,11 +38,8 @@ def reproduce(
         along the ray between two fingers, and the three-spring large-offset
         eigenvalues of the same sphere (marginal: ~0).
     """
-    import matplotlib.pyplot as plt
     import numpy as np
 
-    from simplehands._atomic import save_figure_atomic
-    from simplehands.plots.four_spring import plot_fig8
     from simplehands.stability.four_spring import FourSpringHand, center_stability, potential
     from simplehands.stability.sphere import SphereGrasp, center_eigenvalues, crossover_ratio
 
@@ -64,14 +64,51 @@ def reproduce(
     three = SphereGrasp.large_offsets(1.0, hand.layout, stiffness=finger_stiffness)
     lam3 = center_eigenvalues(three)
 
+    top = float(ray[i_top])
+    _write_fig8(
+        hand, out / f"fig8.{fmt}", centre.potential_center, top, finger_stiffness, motor_stiffness
+    )
+    return {
+        "radius": 1.0,
+        "palm_radius": palm_radius,
+        "crossover_ratio": ratio,
+        "finger_stiffness": finger_stiffness,
+        "motor_stiffness": motor_stiffness,
+        "motor_offset": motor_offset,
+        **centre.to_dict(),
+        "escape_barrier": top - centre.potential_center,
+        "escape_saddle_distance": float(rho[i_top]),
+        "three_spring_large_offset_eigenvalues": lam3.tolist(),
+        "three_spring_marginal": bool(np.max(np.abs(lam3)) < 1e-9 * finger_stiffness),
+        "figure": str(out / f"fig8.{fmt}"),
+    }
+
+
+def _write_fig8(
+    hand: FourSpringHand,
+    path: Path,
+    u_centre: float,
+    top: float,
+    finger_stiffness: float,
+    motor_stiffness: float,
+) -> None:
+    """Draw Fig. 8 of ``hand`` into ``path``: contours from the centre's potential
+    ``u_centre`` up to the escape saddle's ``top``, then on to the plot's maximum."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from simplehands._atomic import save_figure_atomic
+    from simplehands.plots.four_spring import plot_fig8
+    from simplehands.stability.four_spring import potential
+
+    palm_radius = hand.layout.palm_radius
     t = np.linspace(-EXTENT, EXTENT, GRID)
     x, y = np.meshgrid(t, t)
     v = potential(hand, np.stack([x, y], axis=-1))
-    top = float(ray[i_top])
     levels = np.unique(
         np.concatenate(
             [
-                np.linspace(centre.potential_center, top, 6)[1:],
+                np.linspace(u_centre, top, 6)[1:],
                 np.linspace(top, float(np.max(v)), 6)[1:],
             ]
         )
@@ -87,19 +124,5 @@ def reproduce(
             f"k_f = {finger_stiffness:g}, k_m = {motor_stiffness:g}"
         ),
     )
-    save_figure_atomic(fig, out / f"fig8.{fmt}")
+    save_figure_atomic(fig, path)
     plt.close(fig)
-    return {
-        "radius": 1.0,
-        "palm_radius": palm_radius,
-        "crossover_ratio": ratio,
-        "finger_stiffness": finger_stiffness,
-        "motor_stiffness": motor_stiffness,
-        "motor_offset": motor_offset,
-        **centre.to_dict(),
-        "escape_barrier": top - centre.potential_center,
-        "escape_saddle_distance": float(rho[i_top]),
-        "three_spring_large_offset_eigenvalues": lam3.tolist(),
-        "three_spring_marginal": bool(np.max(np.abs(lam3)) < 1e-9 * finger_stiffness),
-        "figure": str(out / f"fig8.{fmt}"),
-    }

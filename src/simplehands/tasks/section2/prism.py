@@ -11,12 +11,17 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from simplehands.stability.prism import PrismGrasp, evaluate
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from simplehands.stability.prism_minima import PrismMinimum
 
 #: Grid of Fig. 9: centroid box half-width (length) and points per axis.
 BOX = 1.4
@@ -143,50 +148,24 @@ def level_surface_figure(
     return fig, info, (x, psi, energy, level)
 
 
-def reproduce(
-    out_dir: Path, *, seed: int = 0, starts: int = 120, fmt: str = "png"
-) -> dict[str, Any]:
-    """Compute Fig. 9 and the non-isolated case; write the three PNG files.
+def _well_figure(grasp: PrismGrasp, well: PrismMinimum, grids: tuple[Any, ...]) -> Figure:
+    """A closer view of one well: a finer grid over the well's extent at the Fig. 9 level.
 
-    Returns
-    -------
-    dict
-        ``minima`` (list of records), ``orbits``, ``mirror_pairs``, ``starts``,
-        ``well`` (level surface, barrier estimate), ``nonisolated`` (path summary),
-        ``files``.
+    ``grids`` is ``(x, psi, energy, level)`` of :func:`level_surface_figure`: its axes,
+    energy grid and level; the figure shows nested level surfaces and two slices
+    through the ``well`` minimum.
     """
     import matplotlib.pyplot as plt
 
-    from simplehands._atomic import save_figure_atomic
-    from simplehands.geometry.polygon import ConvexPolygon
-    from simplehands.plots.prism import (
-        plot_level_surfaces,
-        plot_traced_path,
-        plot_well_slices,
-    )
-    from simplehands.stability.nonisolated import sliding_prism, trace_path
-    from simplehands.stability.prism_minima import find_minima, mirror_pairs
+    from simplehands.plots.prism import plot_level_surfaces, plot_well_slices
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    rng = np.random.default_rng(seed)
-    grasp = PrismGrasp(ConvexPolygon.triangle_345())
-    search = find_minima(grasp, rng=rng, starts=starts)
-    up = [m for m in search.minima if m.face == "up"]
-
-    fig, well_info, grids = level_surface_figure(grasp, up)
     x, psi, energy, level = grids
-    well = min(up, key=lambda m: m.energy)
     u_min = well.energy
     seed_idx = (_nearest(x, well.q[0]), _nearest(x, well.q[1]), _nearest(psi, well.q[2]))
-    files = [save_figure_atomic(fig, out / f"fig9.{fmt}")]
-    plt.close(fig)
-
-    # Closer view of one well: a finer grid over the well's extent at the Fig. 9 level.
     comp = np.nonzero(np.isfinite(only_wells(energy, [seed_idx], level)) & (energy < level))
-    grids = (x, x, psi)
-    lo = np.array([grids[k][max(int(comp[k].min()) - 1, 0)] for k in range(3)])
-    hi = np.array([grids[k][min(int(comp[k].max()) + 1, len(grids[k]) - 1)] for k in range(3)])
+    axes = (x, x, psi)
+    lo = np.array([axes[k][max(int(comp[k].min()) - 1, 0)] for k in range(3)])
+    hi = np.array([axes[k][min(int(comp[k].max()) + 1, len(axes[k]) - 1)] for k in range(3)])
     ax_w = [np.linspace(lo[k], hi[k], 41) for k in range(3)]
     e_w, _ = energy_grid(grasp, *ax_w)
     w_idx = (
@@ -234,6 +213,42 @@ def reproduce(
         axs=(fig.add_subplot(1, 3, 2), fig.add_subplot(1, 3, 3)),
     )
     fig.tight_layout()
+    return fig
+
+
+def reproduce(
+    out_dir: Path, *, seed: int = 0, starts: int = 120, fmt: str = "png"
+) -> dict[str, Any]:
+    """Compute Fig. 9 and the non-isolated case; write the three PNG files.
+
+    Returns
+    -------
+    dict
+        ``minima`` (list of records), ``orbits``, ``mirror_pairs``, ``starts``,
+        ``well`` (level surface, barrier estimate), ``nonisolated`` (path summary),
+        ``files``.
+    """
+    import matplotlib.pyplot as plt
+
+    from simplehands._atomic import save_figure_atomic
+    from simplehands.geometry.polygon import ConvexPolygon
+    from simplehands.plots.prism import plot_traced_path
+    from simplehands.stability.nonisolated import sliding_prism, trace_path
+    from simplehands.stability.prism_minima import find_minima, mirror_pairs
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    rng = np.random.default_rng(seed)
+    grasp = PrismGrasp(ConvexPolygon.triangle_345())
+    search = find_minima(grasp, rng=rng, starts=starts)
+    up = [m for m in search.minima if m.face == "up"]
+
+    fig, well_info, grids = level_surface_figure(grasp, up)
+    well = min(up, key=lambda m: m.energy)
+    files = [save_figure_atomic(fig, out / f"fig9.{fmt}")]
+    plt.close(fig)
+
+    fig = _well_figure(grasp, well, grids)
     files.append(save_figure_atomic(fig, out / f"fig9_well.{fmt}"))
     plt.close(fig)
 
