@@ -96,3 +96,27 @@ def test_summary_of_nothing_has_no_ratios() -> None:
     assert s["success_per_attempt"] is None and s["attempts_per_success"] is None
     assert s["closes"] == 0 and s["success_per_close"] is None
     assert s["ci95"] == [0.0, 1.0]
+
+
+def test_outcome_enum_is_its_string_and_records_save_plain_strings() -> None:
+    import json
+
+    from simplehands.tasks.binpick.record import AttemptRecord
+    from simplehands.tasks.binpick.score import Outcome
+
+    assert tuple(Outcome) == OUTCOMES
+    assert OUTCOMES == ("true_accept", "false_accept", "correct_reject", "false_reject", "diverged")
+    assert all(type(o) is str for o in OUTCOMES)
+    assert isinstance(decision_outcome(True, 1, 0, 0), Outcome)
+    act = dict(strategy="plain", bin=0, trial=0, attempt=1, xy=[0.0, 0.0], shake=False,
+               sweep=False, status="ok", detail="", closes=1, bin_state="x", n_in_bin=3,
+               n_held=1, encoders=[0.1, 0.2, 0.3], actuator=0.5, wrist_load=0.1)  # fmt: skip
+    for outcome in (Outcome.DIVERGED, decision_outcome(False, 0, -1, 0)):
+        rec = AttemptRecord(**act, accept=False, outcome=outcome, count=0, sim_time=1.0,
+                            pose_class=-1, true_class=-1)  # fmt: skip
+        d = rec.to_dict()
+        assert type(d["outcome"]) is str and d["outcome"] == outcome.value
+        back = AttemptRecord.from_dict(json.loads(json.dumps(d)))
+        assert back.outcome is outcome and back.to_dict() == d
+    with pytest.raises(ValueError, match="'accepted'"):
+        AttemptRecord(**act, accept=True, outcome="accepted", count=1, sim_time=1.0)  # type: ignore[arg-type]

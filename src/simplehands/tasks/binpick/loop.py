@@ -19,7 +19,7 @@ import numpy as np
 from simplehands.tasks.binpick.decide import Decider, Decision
 from simplehands.tasks.binpick.models import BinJob, Models
 from simplehands.tasks.binpick.record import AttemptRecord
-from simplehands.tasks.binpick.score import Score, score_attempt
+from simplehands.tasks.binpick.score import Outcome, Score, score_attempt
 from simplehands.tasks.binpick.spec import campaign_episode, campaign_hand, check_bin
 from simplehands.tasks.binpick.strategy import Observation, Plan, get_strategy, regrasp_rule
 
@@ -200,7 +200,7 @@ def _record(
         "wrist_load": att.wrist_load,
     }
     if decision is None or score is None:
-        return AttemptRecord(**act, accept=False, outcome="diverged", count=-1,
+        return AttemptRecord(**act, accept=False, outcome=Outcome.DIVERGED, count=-1,
                              sim_time=att.sim_time)  # fmt: skip
     err = score.pose_error
     return AttemptRecord(

@@ -12,6 +12,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from simplehands.tasks.binpick.score import Outcome
+
 #: The keys every record starts with: where and how the attempt was made, what the
 #: hand read (``to_dict`` order).
 _ACT_KEYS = (
@@ -68,8 +70,9 @@ class AttemptRecord:
     confidence : float or None
     ambiguous : bool or None
     accept : bool
-    outcome : str
-        One of ``score.OUTCOMES``.
+    outcome : Outcome or str
+        Stored as an :class:`~simplehands.tasks.binpick.score.Outcome`; saved as its
+        plain string.
     held_pose : (7,) float or None
         The held part's true pose in the hand frame (m, wxyz), when one part is held.
     pose_error_mm, pose_error_deg : float or None
@@ -95,7 +98,7 @@ class AttemptRecord:
     actuator: Any
     wrist_load: Any
     accept: bool
-    outcome: str
+    outcome: Outcome
     count: int
     sim_time: float
     pose_class: int | None = None
@@ -105,6 +108,10 @@ class AttemptRecord:
     held_pose: list[float] | None = None
     pose_error_mm: float | None = None
     pose_error_deg: float | None = None
+
+    def __post_init__(self) -> None:
+        # A saved record reads back plain strings; an unknown one is a ValueError.
+        object.__setattr__(self, "outcome", Outcome(self.outcome))
 
     @property
     def diverged(self) -> bool:
@@ -116,13 +123,13 @@ class AttemptRecord:
         d = {k: getattr(self, k) for k in _ACT_KEYS}
         if self.diverged:
             return d | {
-                "outcome": self.outcome,
+                "outcome": str(self.outcome),
                 "accept": self.accept,
                 "count": self.count,
                 "sim_time": self.sim_time,
             }
         d |= {k: getattr(self, k) for k in _DECISION_KEYS}
-        d["outcome"] = self.outcome
+        d["outcome"] = str(self.outcome)
         if self.held_pose is not None:
             # The truth, kept so that a campaign can be re-scored offline.
             d["held_pose"] = self.held_pose

@@ -31,13 +31,32 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-#: Decision outcomes, and the status of an attempt without a decision.
-OUTCOMES = ("true_accept", "false_accept", "correct_reject", "false_reject", "diverged")
+
+class Outcome(StrEnum):
+    """The four decision outcomes (module docstring), and ``diverged``: the outcome of
+    an attempt without a reading or a decision.
+
+    Each member *is* its string (``Outcome.TRUE_ACCEPT == "true_accept"``); saved
+    records hold the plain strings (:meth:`AttemptRecord.to_dict
+    <simplehands.tasks.binpick.record.AttemptRecord.to_dict>`).
+    """
+
+    TRUE_ACCEPT = "true_accept"
+    FALSE_ACCEPT = "false_accept"
+    CORRECT_REJECT = "correct_reject"
+    FALSE_REJECT = "false_reject"
+    DIVERGED = "diverged"
+
+
+#: Decision outcomes, and the status of an attempt without a decision (plain strings,
+#: :class:`Outcome` order).
+OUTCOMES = tuple(o.value for o in Outcome)
 
 #: Two-sided 95 % normal quantile.
 Z95 = 1.959963984540054
@@ -49,8 +68,8 @@ class Score:
 
     Attributes
     ----------
-    outcome : str
-        One of :data:`OUTCOMES` (not ``diverged``).
+    outcome : Outcome
+        Not ``diverged``.
     true_class : int
         The held part's pose class (-1: not one part, or a pose no class covers).
     held_pose : (7,) float or None
@@ -59,7 +78,7 @@ class Score:
         An accepted single part's pose error (m, rad), modulo symmetry.
     """
 
-    outcome: str
+    outcome: Outcome
     true_class: int
     held_pose: list[float] | None
     pose_error: tuple[float, float] | None
@@ -96,15 +115,15 @@ def score_attempt(
     return Score(outcome, true_class, held_list, err)
 
 
-def rescore(record: Mapping[str, Any], position_tol: float, angle_tol: float) -> str:
+def rescore(record: Mapping[str, Any], position_tol: float, angle_tol: float) -> Outcome:
     """The outcome of a saved attempt record, from its own fields (an offline re-score).
 
     ``position_tol`` (m) and ``angle_tol`` (rad) are the campaign's pose-class
     tolerances; a saved accept's pose error (mm, deg) is compared with them, as
     :func:`score_attempt` compares the error when the record is made.
     """
-    if record["outcome"] == "diverged":
-        return "diverged"
+    if record["outcome"] == Outcome.DIVERGED:
+        return Outcome.DIVERGED
     mm, deg = record.get("pose_error_mm"), record.get("pose_error_deg")
     pose_ok = (
         mm is not None
@@ -123,7 +142,7 @@ def rescore(record: Mapping[str, Any], position_tol: float, angle_tol: float) ->
 
 def decision_outcome(
     accept: bool, n_held: int, true_class: int, predicted_class: int, pose_ok: bool = False
-) -> str:
+) -> Outcome:
     """Which of the four outcomes a decision is (see the module docstring).
 
     ``pose_ok``: the pose estimate is within the class tolerances of the true pose
@@ -132,8 +151,8 @@ def decision_outcome(
     one = n_held == 1
     if accept:
         right = one and ((true_class >= 0 and predicted_class == true_class) or pose_ok)
-        return "true_accept" if right else "false_accept"
-    return "false_reject" if one and true_class >= 0 else "correct_reject"
+        return Outcome.TRUE_ACCEPT if right else Outcome.FALSE_ACCEPT
+    return Outcome.FALSE_REJECT if one and true_class >= 0 else Outcome.CORRECT_REJECT
 
 
 def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float, float]:
@@ -174,8 +193,8 @@ def summarize(records: Iterable[Mapping[str, Any]], trials: int) -> dict[str, An
     recs = list(records)
     counts = {o: sum(1 for r in recs if r["outcome"] == o) for o in OUTCOMES}
     attempts = len(recs)
-    successes = counts["true_accept"]
-    accepts = successes + counts["false_accept"]
+    successes = counts[Outcome.TRUE_ACCEPT]
+    accepts = successes + counts[Outcome.FALSE_ACCEPT]
     sim_seconds = sum(float(r["sim_time"]) for r in recs)
     # Every close of the hand, given-up ones (a strategy's regrasps) included.
     closes = sum(int(r.get("closes", 1)) for r in recs)
@@ -188,8 +207,8 @@ def summarize(records: Iterable[Mapping[str, Any]], trials: int) -> dict[str, An
     for r in recs:
         by_k.setdefault(int(r["attempt"]), [0, 0])
         by_k[int(r["attempt"])][0] += 1
-        by_k[int(r["attempt"])][1] += r["outcome"] == "true_accept"
-    trials_done = len({r["trial"] for r in recs if r["outcome"] == "true_accept"})
+        by_k[int(r["attempt"])][1] += r["outcome"] == Outcome.TRUE_ACCEPT
+    trials_done = len({r["trial"] for r in recs if r["outcome"] == Outcome.TRUE_ACCEPT})
     return {
         "trials": trials,
         "attempts": attempts,
@@ -197,7 +216,7 @@ def summarize(records: Iterable[Mapping[str, Any]], trials: int) -> dict[str, An
         "accepts": accepts,
         "success_per_attempt": _ratio(successes, attempts),
         "ci95": [low, high],
-        "false_accept_rate": _ratio(counts["false_accept"], accepts),
+        "false_accept_rate": _ratio(counts[Outcome.FALSE_ACCEPT], accepts),
         "trial_success_rate": _ratio(trials_done, trials),
         "attempts_per_success": _ratio(attempts, successes),
         "closes": closes,
