@@ -173,3 +173,21 @@ def test_the_hand_dwell_only_ever_ends_a_phase_sooner() -> None:
         assert quick.steps <= slow.steps
         if quick.steps == slow.steps:
             assert np.array_equal(quick.encoders, slow.encoders)
+
+
+def test_the_episode_settings_stay_importable_where_they_were() -> None:
+    """``EpisodeSpec`` and ``bin_episode`` moved to ``sim.episode_spec``; every public
+    name of ``sim.episode`` is still there, and the same object in ``simplehands.sim``."""
+    import simplehands.sim as sim
+    import simplehands.sim.episode as episode
+    from simplehands.sim import episode_spec
+
+    assert episode.EpisodeSpec is episode_spec.EpisodeSpec is sim.EpisodeSpec
+    assert episode.bin_episode is episode_spec.bin_episode is sim.bin_episode
+    for name in episode.__all__:
+        assert getattr(episode, name) is not None
+        if name in sim.__all__:
+            assert getattr(sim, name) is getattr(episode, name)
+    assert episode_spec.bin_episode(chunk_steps=40) == EpisodeSpec(
+        reach_depth=0.02, sweep_grasp_offset=0.02, chunk_steps=40
+    )
