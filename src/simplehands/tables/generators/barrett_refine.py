@@ -73,8 +73,9 @@ def _moved(pose0: np.ndarray, dx: float, dy: float, dyaw: float) -> np.ndarray:
 
 def drive(encoders: np.ndarray) -> np.ndarray:
     """Each finger's drive closure ``prox + dist`` (rad) from the 7 encoders."""
-    pairs: np.ndarray = np.asarray(encoders[1:], dtype=np.float64).reshape(3, 2)
-    return pairs.sum(axis=1)
+    pairs = np.asarray(encoders[1:], dtype=np.float64).reshape(3, 2)
+    closure: np.ndarray = pairs.sum(axis=1)
+    return closure
 
 
 def spring_energy(
