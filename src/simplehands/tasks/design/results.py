@@ -12,13 +12,17 @@ from __future__ import annotations
 
 import html
 import json
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from simplehands.tasks.design.study import OBJECTIVES, load_study, read_spec
+
+if TYPE_CHECKING:
+    from optuna.trial import FrozenTrial
 
 #: Hand-friction bands of the headline curve.
 FRICTION_BANDS = tuple(round(0.1 * k, 1) for k in range(11))
@@ -175,13 +179,20 @@ def _importances(out: Path) -> dict[str, dict[str, float]]:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 res[name] = dict(
-                    optuna.importance.get_param_importances(
-                        study, target=lambda t, k=k: t.values[k]
-                    )
+                    optuna.importance.get_param_importances(study, target=_objective(k))
                 )
         except (RuntimeError, ValueError):
             continue  # fewer trials than the evaluator needs
     return res
+
+
+def _objective(k: int) -> Callable[[FrozenTrial], float]:
+    """The ``k``-th objective value of a finished trial (an importance target)."""
+
+    def target(trial: FrozenTrial) -> float:
+        return float(trial.values[k])
+
+    return target
 
 
 def _html(out: Path, summary: dict[str, Any], rows: list[dict[str, Any]]) -> None:

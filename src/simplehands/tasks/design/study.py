@@ -25,12 +25,15 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from simplehands.errors import ParameterError, SimpleHandsError
 
 #: (objective, direction) in the order optuna stores them.
-OBJECTIVES: tuple[tuple[str, str], ...] = (
+#: Optuna's direction of each objective.
+Direction = Literal["minimize", "maximize"]
+
+OBJECTIVES: tuple[tuple[str, Direction], ...] = (
     ("p_one_plain", "maximize"),
     ("p_one_shake_sweep", "maximize"),
     ("recognizability", "maximize"),
@@ -290,7 +293,8 @@ def _run_workers(out: Path, trials: int, workers: int, scheduler: str | None) ->
     if scheduler is not None:
         from dask.distributed import Client
 
-        with Client(scheduler) as client:
+        # dask.distributed ships no type hints: Client is an untyped call.
+        with Client(scheduler) as client:  # type: ignore[no-untyped-call]
             n = max(len(client.scheduler_info().get("workers", {})), 1)
             futures = [client.submit(work, str(out), trials, k, pure=False) for k in range(n)]
             client.gather(futures)

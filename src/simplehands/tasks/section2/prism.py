@@ -184,9 +184,9 @@ def reproduce(
 
     # Closer view of one well: a finer grid over the well's extent at the Fig. 9 level.
     comp = np.nonzero(np.isfinite(only_wells(energy, [seed_idx], level)) & (energy < level))
-    grids = (x, x, psi)
-    lo = np.array([grids[k][max(int(comp[k].min()) - 1, 0)] for k in range(3)])
-    hi = np.array([grids[k][min(int(comp[k].max()) + 1, len(grids[k]) - 1)] for k in range(3)])
+    axes = (x, x, psi)
+    lo = np.array([axes[k][max(int(comp[k].min()) - 1, 0)] for k in range(3)])
+    hi = np.array([axes[k][min(int(comp[k].max()) + 1, len(axes[k]) - 1)] for k in range(3)])
     ax_w = [np.linspace(lo[k], hi[k], 41) for k in range(3)]
     e_w, _ = energy_grid(grasp, *ax_w)
     w_idx = (

@@ -65,7 +65,7 @@ def _zoom_half_width(grasp: Any, result: Any) -> float:
     dist = dist[dist > 1e-3 * grasp.radius]
     if dist.size:
         return 1.6 * float(np.min(dist))
-    return 0.1 * grasp.radius
+    return 0.1 * float(grasp.radius)
 
 
 def surfaces(offset: str, sizes: dict[str, float]) -> tuple[dict[str, Any], list[Any], list[Any]]:
