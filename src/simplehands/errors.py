@@ -138,7 +138,13 @@ class Rule:
         noun = "an integer" if self.kind == "int" else "a number"
         if self.low is not None and self.high is not None:
             lo, hi = ("(" if self.low_open else "["), (")" if self.high_open else "]")
-            return f"{noun} in {lo}{self.low:g}, {self.high:g}{hi}"
+            # Integer bounds in full (1e+08 reads as a float).
+            low, high = (
+                (f"{self.low:.0f}", f"{self.high:.0f}")
+                if self.kind == "int"
+                else (f"{self.low:g}", f"{self.high:g}")
+            )
+            return f"{noun} in {lo}{low}, {high}{hi}"
         if self.low is not None:
             op = ">" if self.low_open else ">="
             noun = "an integer" if self.kind == "int" else "a finite number"
@@ -162,9 +168,13 @@ class Rule:
         )
 
 
-def checked(rule: Rule, default: Any = MISSING, **kwargs: Any) -> Any:
-    """A dataclass ``field`` carrying ``rule`` for :func:`check_fields`."""
-    return field(default=default, metadata={"rule": rule}, **kwargs)
+def checked(rule: Rule | None, default: Any = MISSING, *, help: str = "", **kwargs: Any) -> Any:
+    """A dataclass ``field`` carrying ``rule`` for :func:`check_fields` and its ``help``.
+
+    The help text (one line, what the field means and its unit) is what the CLI's
+    option for the field says (``simplehands.cli.fields``); ``rule=None``: unchecked.
+    """
+    return field(default=default, metadata={"rule": rule, "help": help}, **kwargs)
 
 
 def check_fields(spec: Any, prefix: str = "") -> None:

@@ -170,9 +170,12 @@ def test_localize_fit_predict_eval_ambiguity(tables: tuple[Path, Path], tmp_path
         ),
         (["table", "info", "no/such/dir"], "table"),
         (["table", "build", "--design", "moon", "--out", "x"], "--design"),
-        (["localize", "fit", "no/such", "--out", "m.npz", "--position-tol", "-1"], "position_tol"),
-        (["localize", "ambiguity", "no/such", "--angle-tol", "0"], "angle_tol"),
-        (["localize", "eval", "--train", "a", "--test", "b", "--min-class-size", "0"], "min_class"),
+        (["localize", "fit", "no/such", "--out", "m.npz", "--position-tol", "-1"], "position-tol="),
+        (["localize", "ambiguity", "no/such", "--angle-tol", "0"], "--angle-tol="),
+        (
+            ["localize", "eval", "--train", "a", "--test", "b", "--min-class-size", "0"],
+            "--min-class-size=",
+        ),
     ],
 )
 def test_bad_input_one_line_exit_2(args: list[str], needle: str, tmp_path: Path) -> None:

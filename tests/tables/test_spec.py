@@ -57,8 +57,9 @@ def test_names_are_enums_inside_and_plain_strings_outside() -> None:
     ("change", "message"),
     [
         ({"scene": "floor"}, "scene='floor' is invalid: expected one of table, palm, bin"),
-        ({"samples": 0}, "samples=0 is invalid: expected an integer >= 1"),
-        ({"samples": True}, "samples=True is invalid: expected an integer >= 1"),
+        ({"samples": 0}, "samples=0 is invalid: expected an integer in [1, 100000000]"),
+        ({"samples": True}, "samples=True is invalid: expected an integer in [1, 100000000]"),
+        ({"samples": 10**8 + 1}, "expected an integer in [1, 100000000]"),
         ({"seed": -1}, "seed=-1 is invalid: expected an integer >= 0"),
         ({"chunk_size": 10**6}, "expected an integer in [1, 100000]"),
         ({"friction": 10.0}, "friction=10.0 is invalid: expected a number in [0, 10)"),

@@ -8,51 +8,27 @@ from typing import Any
 
 import click
 
+from simplehands.cli.fields import field_option
 from simplehands.cli.guard import SEED, BoundedInt, FiniteFloat
 from simplehands.cli.output import emit, json_option
 
-settings_options = [
-    click.option(
-        "--neighbors",
-        type=BoundedInt(1, 1000),
-        default=15,
-        show_default=True,
-        help="Neighbours that vote.",
-    ),
-    click.option(
-        "--threshold",
-        type=FiniteFloat(0.0, 1.0),
-        default=0.9,
-        show_default=True,
-        help="Accept when the calibrated confidence is at least this.",
-    ),
-    click.option(
-        "--position-tol",
-        type=FiniteFloat(unit="m"),  # > 0: LocalizerSettings
-        default=0.003,
-        show_default=True,
-        help="Pose-class tolerance on position, m.",
-    ),
-    click.option(
-        "--angle-tol",
-        type=FiniteFloat(unit="deg"),  # > 0: LocalizerSettings
-        default=10.0,
-        show_default=True,
-        help="Pose-class tolerance on orientation, degrees.",
-    ),
-    click.option(
-        "--use-load",
-        is_flag=True,
-        help="Read the wrist load (N, dynamic tables) as a feature too.",
-    ),
-    click.option(
-        "--min-class-size",
-        type=BoundedInt(-(2**63), 2**63 - 1),  # >= 1: LocalizerSettings
-        default=5,
-        show_default=True,
-        help="Smallest pose class, in single-object grasps.",
-    ),
-]
+
+def _settings_options() -> list[Any]:
+    """The options of the localizer's hyperparameters, from LocalizerSettings' fields."""
+    from simplehands.localize.settings import LocalizerSettings as LS
+
+    return [
+        # More than 1000 voting neighbours is a typo, not a setting.
+        field_option(LS, "n_neighbors", "--neighbors", type=BoundedInt(1, 1000)),
+        field_option(LS, "threshold"),
+        field_option(LS, "position_tol", unit="m"),
+        field_option(LS, "angle_tol", to_cli=math.degrees, unit="deg"),
+        field_option(LS, "use_load"),
+        field_option(LS, "min_class_size"),
+    ]
+
+
+settings_options = _settings_options()
 
 
 def _settings(

@@ -6,8 +6,10 @@ from pathlib import Path
 
 import click
 
-from simplehands.cli.guard import FRICTION, SEED, WORKERS, BoundedInt, FiniteFloat
+from simplehands.cli.fields import field_option
+from simplehands.cli.guard import FRICTION, WORKERS, FiniteFloat
 from simplehands.cli.output import emit, json_option
+from simplehands.tables.spec import TableSpec
 
 
 @click.command()
@@ -28,26 +30,13 @@ from simplehands.cli.output import emit, json_option
 @click.option("--scheduler", default=None, help="Address of an existing Dask scheduler.")
 @click.option("--resume", is_flag=True, help="Keep complete parts, build the missing ones.")
 @click.option("--object", "object_", default=None, help="Object name (single-object scenes).")
-@click.option("--objects", default=None, help="Object counts for bins, e.g. cylinder:10.")
-@click.option("--scene", default=None, help="table, palm or bin.")
-@click.option(
-    "--generator",
-    default=None,
-    help="dynamic, kinematic, refine, bin_attempt, or a registered custom generator.",
-)
-@click.option("--samples", type=BoundedInt(1, 10**8), default=None, help="Number of grasps.")
-@click.option("--seed", type=SEED, default=None, help="Root seed.")
-@click.option(
-    "--chunk-size", type=BoundedInt(1, 10**6), default=None, help="Samples per part/task."
-)
-@click.option(
-    "--scene-friction",
-    "--friction",
-    "friction",
-    type=FRICTION,
-    default=None,
-    help="Friction of the objects, table and bin.",
-)
+@field_option(TableSpec, "objects", override=True)
+@field_option(TableSpec, "scene", override=True)
+@field_option(TableSpec, "generator", override=True)
+@field_option(TableSpec, "samples", override=True)
+@field_option(TableSpec, "seed", override=True)
+@field_option(TableSpec, "chunk_size", override=True)
+@field_option(TableSpec, "friction", "--scene-friction", "--friction", "friction", override=True)
 @click.option(
     "--hand",
     "hand_name",
@@ -93,7 +82,6 @@ def build(
     """Build the grasp table of CONFIG (TOML) and/or the options into OUT."""
     from simplehands.errors import ParameterError
     from simplehands.tables.build import build_table
-    from simplehands.tables.spec import TableSpec
 
     if config is not None:
         from simplehands.cli.guard import read_toml

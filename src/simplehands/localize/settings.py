@@ -34,14 +34,22 @@ class LocalizerSettings:
     as this dict.
     """
 
-    n_neighbors: int = checked(Rule("int", 1), 15)
-    threshold: float = checked(_SHARE, 0.9)
+    n_neighbors: int = checked(Rule("int", 1), 15, help="Neighbours that vote.")
+    threshold: float = checked(
+        _SHARE, 0.9, help="Accept when the calibrated confidence is at least this."
+    )
     ambiguity_share: float = checked(_SHARE, 0.25)
     use_actuator: bool = True
-    use_load: bool = False
-    position_tol: float = checked(_TOLERANCE, 0.003)
-    angle_tol: float = checked(_TOLERANCE, math.radians(10.0))
-    min_class_size: int = checked(Rule("int", 1), 5)
+    use_load: bool = checked(
+        None, False, help="Read the wrist load (N, dynamic tables) as a feature too."
+    )
+    position_tol: float = checked(_TOLERANCE, 0.003, help="Pose-class tolerance on position")
+    angle_tol: float = checked(
+        _TOLERANCE, math.radians(10.0), help="Pose-class tolerance on orientation"
+    )
+    min_class_size: int = checked(
+        Rule("int", 1), 5, help="Smallest pose class, in single-object grasps."
+    )
     calibration_folds: int = checked(Rule("int", 2), 5)
     seed: int = 0
 

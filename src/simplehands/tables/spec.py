@@ -99,15 +99,26 @@ class TableSpec:
         1 = a fresh bin every sample.
     """
 
-    objects: str = "sphere"
-    scene: str = checked(Rule("choice", choices=SCENES), Scene.PALM.value)
-    generator: str = Generator.DYNAMIC.value
-    samples: int = checked(Rule("int", 1), 1000)
-    seed: int = checked(Rule("int", 0), 0)
-    chunk_size: int = checked(Rule("int", 1, 100_000), 50)
+    objects: str = checked(None, "sphere", help="Object counts, e.g. sphere or cylinder:10.")
+    scene: str = checked(
+        Rule("choice", choices=SCENES), Scene.PALM.value, help="table, palm or bin."
+    )
+    generator: str = checked(
+        None,
+        Generator.DYNAMIC.value,
+        help="dynamic, kinematic, refine, bin_attempt, or a registered custom generator.",
+    )
+    # At most 1e8 grasps: a larger count is a typo, not a table (hours per million).
+    samples: int = checked(Rule("int", 1, 10**8), 1000, help="Number of grasps.")
+    seed: int = checked(Rule("int", 0), 0, help="Root seed.")
+    chunk_size: int = checked(Rule("int", 1, 100_000), 50, help="Samples per part/task.")
     hand: dict[str, Any] = field(default_factory=dict)
     sampler: SamplerSpec = field(default_factory=SamplerSpec)
-    friction: float = checked(Rule("number", 0.0, 10.0, high_open=True), 0.0)
+    friction: float = checked(
+        Rule("number", 0.0, 10.0, high_open=True),
+        0.0,
+        help="Friction of the objects, table and bin.",
+    )
     object_overrides: dict[str, Any] = field(default_factory=dict)
     episode: dict[str, Any] = field(default_factory=dict)
     preparations: tuple[str, ...] = ()
