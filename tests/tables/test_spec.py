@@ -79,3 +79,37 @@ def test_sampler_fields_are_named_with_their_prefix() -> None:
         SamplerSpec(kind="grid")
     with pytest.raises(ParameterError, match=r"sampler\.position_radius=-0\.1.*length >= 0"):
         SamplerSpec(position_radius=-0.1)
+
+
+def test_hand_and_episode_views_are_the_generators_and_leave_the_dicts_alone() -> None:
+    from simplehands.hands.barrett import BarrettHandSpec
+    from simplehands.hands.simple_hand import SimpleHandSpec
+    from simplehands.sim.episode import EpisodeSpec
+    from simplehands.tables.generators.barrett_dynamic import barrett_of
+    from simplehands.tables.generators.common import hand_of
+    from simplehands.tables.generators.dynamic import episode_of
+
+    plain = TableSpec(hand={"friction": 0.8}, episode={"reach_depth": 0.01})
+    before = (plain.to_dict(), plain.digest, BIN.digest, BARRETT.digest)
+    hand = plain.hand_spec()
+    assert isinstance(hand, SimpleHandSpec) and hand == hand_of(plain)
+    assert hand.friction == 0.8 and hand is plain.hand_spec()  # resolved once
+    assert plain.episode_spec() == episode_of(plain) == EpisodeSpec(reach_depth=0.01)
+    assert TableSpec().hand_spec() == SimpleHandSpec()
+    assert TableSpec().episode_spec() == EpisodeSpec()
+    # bin_attempt runs the bin episode: its 20 mm sweep offset under the spec's depth.
+    episode = BIN.episode_spec()
+    assert episode is not None and episode.reach_depth == 0.03
+    assert episode.sweep_grasp_offset == 0.02 != EpisodeSpec().sweep_grasp_offset
+    arm = TableSpec(
+        objects="box", scene="table", generator="barrett-dynamic", hand={"friction": 0.9}
+    )
+    barrett = arm.hand_spec()
+    assert isinstance(barrett, BarrettHandSpec) and barrett == barrett_of(arm)
+    assert barrett.friction == 0.9 and arm.episode_spec() is None
+    assert (plain.to_dict(), plain.digest, BIN.digest, BARRETT.digest) == before
+
+
+def test_an_unknown_episode_key_is_named() -> None:
+    with pytest.raises(ParameterError, match=r"episode=.*EpisodeSpec fields"):
+        TableSpec(episode={"reach_dept": 0.01}).episode_spec()

@@ -9,16 +9,22 @@ identifies the table.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import tomllib
 from dataclasses import asdict, dataclass, field, fields, replace
 from enum import StrEnum
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from simplehands.errors import ParameterError, Rule, SimpleHandsError, check_fields, checked
 from simplehands.tables.enums import Generator, Preparation, Sampler, Scene
+
+if TYPE_CHECKING:  # imported when resolved: MuJoCo is not needed to read a spec
+    from simplehands.hands.barrett import BarrettHandSpec
+    from simplehands.hands.simple_hand import SimpleHandSpec
+    from simplehands.sim.episode import EpisodeSpec
 
 GENERATORS = tuple(g.value for g in Generator)
 #: Bin preparations before a blind grasp (``bin_attempt`` tables, Sec. 1.1).
@@ -253,6 +259,29 @@ class TableSpec:
             raise SimpleHandsError(f"config={str(p)!r} is not valid TOML: {exc}") from None
         return cls.from_dict(data)
 
+    def hand_spec(self) -> SimpleHandSpec | BarrettHandSpec:
+        """The hand as its frozen spec, resolved once per distinct ``hand`` dict.
+
+        A ``barrett-*`` generator's hand is a :class:`~simplehands.hands.barrett.
+        BarrettHandSpec`; every other table's a :class:`~simplehands.hands.
+        SimpleHandSpec` (its defaults where the dict is silent). The ``hand`` dict
+        itself, what is stored and hashed, is unchanged.
+        """
+        return _hand_spec(self.generator.startswith("barrett-"), _canonical(self.hand))
+
+    def episode_spec(self) -> EpisodeSpec | None:
+        """The grasp episode as its frozen spec, resolved once per distinct ``episode``.
+
+        ``bin_attempt`` tables run :func:`~simplehands.sim.episode.bin_episode` (its
+        bin defaults under the dict's settings); the other simple-hand generators an
+        :class:`~simplehands.sim.episode.EpisodeSpec` (which the kinematic and refine
+        generators never run). ``None`` for the Barrett hand, whose episode has no
+        settings here.
+        """
+        if self.generator.startswith("barrett-"):
+            return None
+        return _episode_spec(self.generator == "bin_attempt", _canonical(self.episode))
+
     def with_overrides(self, **overrides: Any) -> TableSpec:
         """A copy with the given fields replaced (``None`` values are ignored)."""
         given = {k: v for k, v in overrides.items() if v is not None}
@@ -292,6 +321,33 @@ def _check_preparations(generator: str, scene: str, preparations: Any) -> None:
     for p in preparations:
         if p not in PREPARATIONS:
             raise ParameterError("preparations", p, f"one of {', '.join(PREPARATIONS)}")
+
+
+def _canonical(data: dict[str, Any]) -> str:
+    """The dict as canonical JSON: a hashable cache key of its contents."""
+    return json.dumps(_plain(data), sort_keys=True)
+
+
+@functools.lru_cache(maxsize=32)
+def _hand_spec(barrett: bool, hand_json: str) -> SimpleHandSpec | BarrettHandSpec:
+    from simplehands.hands.barrett import BarrettHandSpec
+    from simplehands.hands.simple_hand import SimpleHandSpec
+
+    data = json.loads(hand_json)
+    if barrett:
+        return BarrettHandSpec.from_dict(data) if data else BarrettHandSpec()
+    return SimpleHandSpec.from_dict(data) if data else SimpleHandSpec()
+
+
+@functools.lru_cache(maxsize=32)
+def _episode_spec(bin_attempt: bool, episode_json: str) -> EpisodeSpec:
+    from simplehands.sim.episode import EpisodeSpec, bin_episode
+
+    data = json.loads(episode_json)
+    try:
+        return bin_episode(**data) if bin_attempt else EpisodeSpec(**data)
+    except TypeError as exc:  # an unknown key
+        raise ParameterError("episode", data, f"EpisodeSpec fields ({exc})") from None
 
 
 def _plain(value: Any) -> Any:
