@@ -44,7 +44,7 @@ def field_default(spec: type[Any], name: str) -> Any:
 
 def rule_type(
     rule: Rule | None, to_cli: Callable[[float], float] | None = None, unit: str = ""
-) -> click.ParamType | None:
+) -> BoundedInt | FiniteFloat | None:
     """The click parameter type that checks ``rule`` (``None``: no rule, no type).
 
     ``to_cli`` maps a bound from the field's unit to the option's (e.g. radians to

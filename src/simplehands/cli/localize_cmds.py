@@ -3,17 +3,18 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import click
 
-from simplehands.cli.fields import field_option
+from simplehands.cli.fields import F, field_option
 from simplehands.cli.guard import SEED, BoundedInt, FiniteFloat
 from simplehands.cli.output import emit, json_option
 
 
-def _settings_options() -> list[Any]:
+def _settings_options() -> list[Callable[[F], F]]:
     """The options of the localizer's hyperparameters, from LocalizerSettings' fields."""
     from simplehands.localize.settings import LocalizerSettings as LS
 
@@ -53,8 +54,10 @@ def _settings(
     )
 
 
-def _with(options: list[Any]) -> Any:
-    def wrap(fn: Any) -> Any:
+def _with(options: list[Callable[[F], F]]) -> Callable[[F], F]:
+    """One decorator applying ``options`` in order (as if stacked above the function)."""
+
+    def wrap(fn: F) -> F:
         for opt in reversed(options):
             fn = opt(fn)
         return fn
@@ -301,7 +304,11 @@ def ambiguity(table_dir: Path, as_json: bool, **settings: Any) -> None:
     model = fit_table(table, spec, st)
     if model.n_classes >= 2:
         pairs = class_overlaps(model)
-        result = {"pose_classes": model.n_classes, "grouping": "pose classes", "pairs": pairs}
+        result: dict[str, Any] = {
+            "pose_classes": model.n_classes,
+            "grouping": "pose classes",
+            "pairs": pairs,
+        }
     else:
         import numpy as np
 
