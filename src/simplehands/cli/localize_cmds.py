@@ -3,56 +3,33 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import click
 
+from simplehands.cli.fields import F, field_option
 from simplehands.cli.guard import SEED, BoundedInt, FiniteFloat
 from simplehands.cli.output import emit, json_option
 
-settings_options = [
-    click.option(
-        "--neighbors",
-        type=BoundedInt(1, 1000),
-        default=15,
-        show_default=True,
-        help="Neighbours that vote.",
-    ),
-    click.option(
-        "--threshold",
-        type=FiniteFloat(0.0, 1.0),
-        default=0.9,
-        show_default=True,
-        help="Accept when the calibrated confidence is at least this.",
-    ),
-    click.option(
-        "--position-tol",
-        type=FiniteFloat(unit="m"),  # > 0: LocalizerSettings
-        default=0.003,
-        show_default=True,
-        help="Pose-class tolerance on position, m.",
-    ),
-    click.option(
-        "--angle-tol",
-        type=FiniteFloat(unit="deg"),  # > 0: LocalizerSettings
-        default=10.0,
-        show_default=True,
-        help="Pose-class tolerance on orientation, degrees.",
-    ),
-    click.option(
-        "--use-load",
-        is_flag=True,
-        help="Read the wrist load (N, dynamic tables) as a feature too.",
-    ),
-    click.option(
-        "--min-class-size",
-        type=BoundedInt(-(2**63), 2**63 - 1),  # >= 1: LocalizerSettings
-        default=5,
-        show_default=True,
-        help="Smallest pose class, in single-object grasps.",
-    ),
-]
+
+def _settings_options() -> list[Callable[[F], F]]:
+    """The options of the localizer's hyperparameters, from LocalizerSettings' fields."""
+    from simplehands.localize.settings import LocalizerSettings as LS
+
+    return [
+        # More than 1000 voting neighbours is a typo, not a setting.
+        field_option(LS, "n_neighbors", "--neighbors", type=BoundedInt(1, 1000)),
+        field_option(LS, "threshold"),
+        field_option(LS, "position_tol", unit="m"),
+        field_option(LS, "angle_tol", to_cli=math.degrees, unit="deg"),
+        field_option(LS, "use_load"),
+        field_option(LS, "min_class_size"),
+    ]
+
+
+settings_options = _settings_options()
 
 
 def _settings(
@@ -77,8 +54,10 @@ def _settings(
     )
 
 
-def _with(options: list[Any]) -> Any:
-    def wrap(fn: Any) -> Any:
+def _with(options: list[Callable[[F], F]]) -> Callable[[F], F]:
+    """One decorator applying ``options`` in order (as if stacked above the function)."""
+
+    def wrap(fn: F) -> F:
         for opt in reversed(options):
             fn = opt(fn)
         return fn
@@ -325,7 +304,11 @@ def ambiguity(table_dir: Path, as_json: bool, **settings: Any) -> None:
     model = fit_table(table, spec, st)
     if model.n_classes >= 2:
         pairs = class_overlaps(model)
-        result = {"pose_classes": model.n_classes, "grouping": "pose classes", "pairs": pairs}
+        result: dict[str, Any] = {
+            "pose_classes": model.n_classes,
+            "grouping": "pose classes",
+            "pairs": pairs,
+        }
     else:
         import numpy as np
 
