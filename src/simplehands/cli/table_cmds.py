@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import click
 
@@ -93,6 +94,79 @@ def build(
     overrides = dict(spec.object_overrides)
     if radius is not None:
         overrides["radius"] = radius
+    hand, episode, friction, generator, scene = _hand_and_episode(
+        spec, design, hand_name, hand_friction, friction, generator, scene
+    )
+    if shake:
+        episode["shake"] = True
+    if sweep:
+        episode["sweep"] = True
+    spec = spec.with_overrides(
+        hand=hand,
+        episode=episode,
+        objects=object_ or objects,
+        scene=scene,
+        generator=generator,
+        samples=samples,
+        seed=seed,
+        chunk_size=chunk_size,
+        friction=friction,
+        object_overrides=overrides,
+    )
+    from simplehands.cli.guard import writable_dir
+
+    _refuse_ignored(spec, shake, sweep, scheduler, workers)
+    writable_dir("--out", out_dir.parent)  # its lock and staging folder live there
+    report = build_table(
+        spec,
+        out_dir,
+        workers=workers,
+        scheduler=scheduler,
+        resume=resume,
+        progress=not (quiet or as_json),
+    )
+    emit(report.to_dict() | {"spec_digest": spec.digest}, as_json, summary=_built(report, out_dir))
+
+
+def _built(report: Any, out_dir: Path) -> str:
+    """One line on a finished build."""
+    return (
+        f"table {out_dir}: {report.samples} samples "
+        f"({report.chunks_built} parts built, {report.chunks_kept} kept) "
+        f"in {report.seconds:.1f} s; status {report.status_counts}, "
+        f"held {dict(sorted(report.held_counts.items()))}"
+    )
+
+
+def _refuse_ignored(
+    spec: TableSpec, shake: bool, sweep: bool, scheduler: str | None, workers: int | None
+) -> None:
+    """Options that would be silently ignored are refused: they say the user meant else."""
+    from simplehands.errors import ParameterError
+
+    for flag, given in (("--shake", shake), ("--sweep", sweep)):
+        if given and spec.scene != "bin":
+            raise ParameterError(flag, True, f"the bin scene (--scene bin), not {spec.scene!r}")
+    if scheduler is not None and workers is not None:
+        raise ParameterError(
+            "--workers", workers, "no --workers with --scheduler (the cluster has its own)"
+        )
+
+
+def _hand_and_episode(
+    spec: TableSpec,
+    design: str | None,
+    hand_name: str | None,
+    hand_friction: float | None,
+    friction: float | None,
+    generator: str | None,
+    scene: str | None,
+) -> tuple[Any, dict[str, Any], float | None, str | None, str | None]:
+    """The table's hand and episode from ``--design`` / ``--hand`` / ``--hand-friction``
+    over the config's; with the table friction, generator and scene they imply (a
+    design's friction, the Barrett's generators and table scene) where not given."""
+    from simplehands.errors import ParameterError
+
     hand, episode = spec.hand, dict(spec.episode)
     if design is not None:
         from simplehands.tables.designs import design_settings
@@ -137,52 +211,7 @@ def build(
 
         hand = SimpleHandSpec.from_dict({**SimpleHandSpec().to_dict(), **hand}).to_dict()
         hand["friction"] = hand_friction
-    if shake:
-        episode["shake"] = True
-    if sweep:
-        episode["sweep"] = True
-    spec = spec.with_overrides(
-        hand=hand,
-        episode=episode,
-        objects=object_ or objects,
-        scene=scene,
-        generator=generator,
-        samples=samples,
-        seed=seed,
-        chunk_size=chunk_size,
-        friction=friction,
-        object_overrides=overrides,
-    )
-    from simplehands.cli.guard import writable_dir
-
-    # Options that would be silently ignored are refused: they say the user meant else.
-    for flag, given in (("--shake", shake), ("--sweep", sweep)):
-        if given and spec.scene != "bin":
-            raise ParameterError(flag, True, f"the bin scene (--scene bin), not {spec.scene!r}")
-    if scheduler is not None and workers is not None:
-        raise ParameterError(
-            "--workers", workers, "no --workers with --scheduler (the cluster has its own)"
-        )
-    writable_dir("--out", out_dir.parent)  # its lock and staging folder live there
-    report = build_table(
-        spec,
-        out_dir,
-        workers=workers,
-        scheduler=scheduler,
-        resume=resume,
-        progress=not (quiet or as_json),
-    )
-    result = report.to_dict() | {"spec_digest": spec.digest}
-    emit(
-        result,
-        as_json,
-        summary=(
-            f"table {out_dir}: {report.samples} samples "
-            f"({report.chunks_built} parts built, {report.chunks_kept} kept) "
-            f"in {report.seconds:.1f} s; status {report.status_counts}, "
-            f"held {dict(sorted(report.held_counts.items()))}"
-        ),
-    )
+    return hand, episode, friction, generator, scene
 
 
 @click.command()
