@@ -32,6 +32,8 @@ import math
 from dataclasses import dataclass
 
 from simplehands.hands.barrett import BarrettHandSpec
+from simplehands.hands.mjcf import mjcf_num as _f
+from simplehands.hands.mjcf import mjcf_vec as _vec
 
 #: Names the simulation layer looks up.
 BARRETT_PALM = "bh_palm"
@@ -60,14 +62,6 @@ class BarrettMJCF:
     actuators: str
     sensors: str
     contacts: str
-
-
-def _f(x: float) -> str:
-    return repr(float(x))
-
-
-def _vec(*xs: float) -> str:
-    return " ".join(_f(x) for x in xs)
 
 
 def _axis_angle_quat(axis: tuple[float, float, float], angle: float) -> tuple[float, ...]:

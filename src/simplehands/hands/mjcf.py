@@ -79,13 +79,18 @@ class HandMJCF:
     contacts: str
 
 
-def _f(x: float) -> str:
-    """A float as MJCF text, round-trip exact."""
+def mjcf_num(x: float) -> str:
+    """A float as MJCF text, round-trip exact (every generated model uses it, so a spec
+    value reaches MuJoCo unrounded)."""
     return repr(float(x))
 
 
-def _vec(*xs: float) -> str:
-    return " ".join(_f(x) for x in xs)
+def mjcf_vec(*xs: float) -> str:
+    """Floats as one space-separated MJCF attribute, each round-trip exact."""
+    return " ".join(mjcf_num(x) for x in xs)
+
+
+_f, _vec = mjcf_num, mjcf_vec
 
 
 def hand_mjcf(

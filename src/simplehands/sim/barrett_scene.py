@@ -18,6 +18,7 @@ import numpy as np
 from simplehands.errors import ParameterError, check_nonnegative, check_positive
 from simplehands.hands.barrett import BarrettHandSpec
 from simplehands.hands.barrett_mjcf import BH_SOLIMP, BH_SOLREF, barrett_mjcf
+from simplehands.hands.mjcf import mjcf_num as _f
 from simplehands.sim.objects_mjcf import object_mjcf
 
 #: Height of the open fingertips above the table at the start (m): the tips do not
@@ -65,10 +66,6 @@ def palm_height(hand: BarrettHandSpec) -> float:
         + hand.link_half_thickness * math.sin(hand.distal_bend)
     )
     return float(drop + TIP_CLEARANCE)
-
-
-def _f(x: float) -> str:
-    return repr(float(x))
 
 
 def barrett_scene_mjcf(hand: BarrettHandSpec, scene: BarrettScene) -> str:

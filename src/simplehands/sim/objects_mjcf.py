@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 
 from simplehands.errors import ParameterError
 from simplehands.hands.mjcf import HAND_SOLIMP, contact_solref
+from simplehands.hands.mjcf import mjcf_num as _f
 
 
 @dataclass(frozen=True, slots=True)
@@ -24,10 +25,6 @@ class ObjectMJCF:
 
     body: str
     assets: str
-
-
-def _f(x: float) -> str:
-    return repr(float(x))
 
 
 def _vec(xs: Any) -> str:

@@ -24,6 +24,7 @@ import numpy as np
 from simplehands.errors import ParameterError, check_nonnegative, check_positive
 from simplehands.geometry.rotations import quat_multiply
 from simplehands.hands.mjcf import HAND_SOLIMP, contact_solref, hand_mjcf
+from simplehands.hands.mjcf import mjcf_num as _f
 from simplehands.hands.simple_hand import SimpleHandSpec
 from simplehands.sim.objects_mjcf import lowest_point, object_mjcf
 
@@ -160,10 +161,6 @@ class SceneLayout:
     palm_down: bool
     object_names: tuple[str, ...]
     floor_geoms: tuple[str, ...]
-
-
-def _f(x: float) -> str:
-    return repr(float(x))
 
 
 def _start_height(hand: SimpleHandSpec, top: float) -> float:
