@@ -221,7 +221,7 @@ def _outlines(
         return []
     from scipy.spatial import ConvexHull
 
-    from simplehands.geometry import make_object
+    from simplehands.geometry.mug import Mug
     from simplehands.sim.objects_mjcf import quat_to_matrix
 
     top = overlaps[0]
@@ -231,7 +231,7 @@ def _outlines(
     )
     cand = np.nonzero(lab == other)[0]
     b_row = int(cand[np.argmin(np.linalg.norm(kin.before[cand] - kin.before[a_row], axis=1))])
-    pts = make_object("mug").hull_points()
+    pts = Mug().hull_points()  # the catalog's "mug" is the default Mug
 
     def top_view(pose: Any) -> Any:
         xy = (pts @ quat_to_matrix(pose[3:]).T + pose[:3])[:, :2]
