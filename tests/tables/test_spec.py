@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from typing import Any
 
@@ -113,3 +114,20 @@ def test_hand_and_episode_views_are_the_generators_and_leave_the_dicts_alone() -
 def test_an_unknown_episode_key_is_named() -> None:
     with pytest.raises(ParameterError, match=r"episode=.*EpisodeSpec fields"):
         TableSpec(episode={"reach_dept": 0.01}).episode_spec()
+
+
+def test_the_objects_are_parsed_once_into_frozen_specs() -> None:
+    from simplehands.geometry.catalog import parse_object_counts
+
+    spec = TableSpec(
+        objects="cylinder:3,prism345:2", object_overrides={"density": 900.0}, scene="palm"
+    )
+    before = (spec.to_dict(), spec.digest)
+    parsed = spec.objects_spec()
+    assert parsed == parse_object_counts("cylinder:3,prism345:2", density=900.0)
+    assert [n for _, n in parsed] == [3, 2]
+    assert all(obj.density == 900.0 for obj, _ in parsed)
+    assert parsed is spec.objects_spec()  # resolved once
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        parsed[0][0].density = 1.0  # type: ignore[misc]
+    assert (spec.to_dict(), spec.digest) == before

@@ -22,6 +22,7 @@ from simplehands.errors import ParameterError, Rule, SimpleHandsError, check_fie
 from simplehands.tables.enums import Generator, Preparation, Sampler, Scene
 
 if TYPE_CHECKING:  # imported when resolved: MuJoCo is not needed to read a spec
+    from simplehands.geometry.objects import ObjectSpec
     from simplehands.hands.barrett import BarrettHandSpec
     from simplehands.hands.simple_hand import SimpleHandSpec
     from simplehands.sim.episode import EpisodeSpec
@@ -282,6 +283,12 @@ class TableSpec:
             return None
         return _episode_spec(self.generator == "bin_attempt", _canonical(self.episode))
 
+    def objects_spec(self) -> tuple[tuple[ObjectSpec, int], ...]:
+        """The objects and their counts as frozen specs (``objects`` parsed with the
+        ``object_overrides``), resolved once per distinct pair; what is stored and
+        hashed is still the string."""
+        return _objects_spec(str(self.objects), _canonical(self.object_overrides))
+
     def with_overrides(self, **overrides: Any) -> TableSpec:
         """A copy with the given fields replaced (``None`` values are ignored)."""
         given = {k: v for k, v in overrides.items() if v is not None}
@@ -337,6 +344,13 @@ def _hand_spec(barrett: bool, hand_json: str) -> SimpleHandSpec | BarrettHandSpe
     if barrett:
         return BarrettHandSpec.from_dict(data) if data else BarrettHandSpec()
     return SimpleHandSpec.from_dict(data) if data else SimpleHandSpec()
+
+
+@functools.lru_cache(maxsize=32)
+def _objects_spec(objects: str, overrides_json: str) -> tuple[tuple[ObjectSpec, int], ...]:
+    from simplehands.geometry.catalog import parse_object_counts
+
+    return parse_object_counts(objects, **json.loads(overrides_json))
 
 
 @functools.lru_cache(maxsize=32)

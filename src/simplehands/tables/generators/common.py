@@ -9,7 +9,6 @@ from typing import Any
 
 import numpy as np
 
-from simplehands.geometry.catalog import parse_object_counts
 from simplehands.hands.simple_hand import SimpleHandSpec
 from simplehands.tables.samplers import InitialPose, draw_initial_pose
 from simplehands.tables.spec import TableSpec
@@ -32,14 +31,9 @@ def hand_digest(hand: SimpleHandSpec) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-@functools.lru_cache(maxsize=16)
-def _objects(objects: str, overrides_json: str) -> tuple[tuple[Any, int], ...]:
-    return parse_object_counts(objects, **json.loads(overrides_json))
-
-
 def objects_of(spec: TableSpec) -> tuple[tuple[Any, int], ...]:
-    """The table's objects and counts, as ``parse_object_counts`` gives them."""
-    return _objects(spec.objects, json.dumps(spec.object_overrides, sort_keys=True))
+    """The table's objects and counts (:meth:`TableSpec.objects_spec`, parsed once)."""
+    return spec.objects_spec()
 
 
 def initial_pose(spec: TableSpec, *, rng: np.random.Generator) -> InitialPose:
