@@ -110,18 +110,26 @@ def fig10_file(
 ) -> dict[str, Any]:
     """Fig. 10 of any Barrett table: clusters, outliers and one rendered grasp per
     cluster (replayed from the table's start poses); what ``table plot`` draws."""
-    from simplehands.localize.clusters import cluster_table, resting_labels
-    from simplehands.plots.section3 import plot_fig10
     from simplehands.tables.storage import load
 
     table, _ = load(table_dir)
+    report, note = _draw_fig10(table, Path(out_file), snapshots)
+    return {"out": str(out_file), **report.to_dict(), "snapshots": note}
+
+
+def _draw_fig10(table: Any, out_file: Path, snapshots: bool) -> tuple[Any, str]:
+    """Cluster ``table`` without labels and draw Fig. 10 into ``out_file``; the cluster
+    report and what became of the snapshots."""
+    from simplehands.localize.clusters import cluster_table, resting_labels
+    from simplehands.plots.section3 import plot_fig10
+
     report = cluster_table(table)
     enc = np.array(table.column("encoders").to_pylist(), dtype=np.float64)
     ids = table.column("sample_id").to_pylist()
     outl = [(ids.index(o.sample_id), o.sample_id, o.reason) for o in report.outliers]
     shots, note = _snapshots(table, report) if snapshots else ([], "not asked")
-    save_figure_atomic(plot_fig10(enc, resting_labels(table), outl, shots), Path(out_file))
-    return {"out": str(out_file), **report.to_dict(), "snapshots": note}
+    save_figure_atomic(plot_fig10(enc, resting_labels(table), outl, shots), out_file)
+    return report, note
 
 
 def reproduce(
@@ -175,16 +183,7 @@ def reproduce(
 
 def _fig10(dyn: Any, out: Path, snapshots: bool) -> dict[str, Any]:
     """Fig. 10 of the dynamic table (``fig10.png``) and its numbers."""
-    from simplehands.localize.clusters import cluster_table, resting_labels
-    from simplehands.plots.section3 import plot_fig10
-
-    rep10 = cluster_table(dyn)
-    enc_dyn = np.array(dyn.column("encoders").to_pylist(), dtype=np.float64)
-    poses_dyn = resting_labels(dyn)
-    ids_dyn = dyn.column("sample_id").to_pylist()
-    outl = [(ids_dyn.index(o.sample_id), o.sample_id, o.reason) for o in rep10.outliers]
-    shots, shot_note = _snapshots(dyn, rep10) if snapshots else ([], "not asked")
-    save_figure_atomic(plot_fig10(enc_dyn, poses_dyn, outl, shots), out / "fig10.png")
+    rep10, shot_note = _draw_fig10(dyn, out / "fig10.png", snapshots)
     reasons: dict[str, int] = {}
     for o in rep10.outliers:
         key = o.reason.split(":")[0].split(" (")[0]
