@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import mujoco
 import pytest
 from click.testing import CliRunner
 
@@ -50,6 +51,8 @@ def test_json_has_the_results_of_one_strategy(cache: Path) -> None:
     design = doc["spec"]["design"]
     assert design["name"] == "bin" and design["sensing"] == "load" and doc["spec"]["use_load"]
     assert design["hand"]["n_fingers"] == 5 and design["reach_depth"] == 0.02
+    # Which engine drew the bins (bin outcomes are tied to it: simplehands.sim.engine).
+    assert doc["environment"]["mujoco"] == mujoco.__version__
 
 
 def test_hand_option_resolves_the_design_and_its_sensing(cache: Path) -> None:

@@ -287,8 +287,10 @@ def _result(results: dict[str, Any], compare: bool) -> dict[str, Any]:
             "interrupted": res.interrupted,
         }
 
+    from simplehands.sim.engine import engine_info
+
     first = next(iter(results.values()))
-    common = {"spec": first.spec.to_dict()}
+    common = {"spec": first.spec.to_dict(), "environment": engine_info()}
     if compare:
         return common | {"strategies": {name: one(r) for name, r in results.items()}}
     return common | {"strategy": first.spec.strategy} | one(first)

@@ -97,7 +97,10 @@ def demo(
             f"{spec.attempts} attempts, seed {spec.seed}, a training table of "
             f"{spec.table_samples} grasps",
         )
+        from simplehands.sim.engine import engine_info
+
         result["binpick"] = {name: r.summary for name, r in results.items()}
+        result["environment"] = engine_info()
         result["binpick_report"] = str(report)
         result["binpick_seconds"] = time.perf_counter() - t1
         text += [

@@ -22,6 +22,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from simplehands.sim.engine import engine_info
 from simplehands.tables.progress import Progress
 from simplehands.tasks.binpick.jobs import bin_jobs, run_parallel
 from simplehands.tasks.binpick.journal import Journal, critical
@@ -62,6 +63,7 @@ class CampaignResult:
             "table": self.table,
             "interrupted": self.interrupted,
             "wall_seconds": self.wall_seconds,
+            "environment": engine_info(),
         }
 
 

@@ -26,6 +26,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from simplehands.sim.engine import engine_info
 from simplehands.tables.spec import PREPARATIONS, TableSpec
 from simplehands.tasks.binpick.strategy import REGISTRY, check_strategy
 
@@ -82,6 +83,9 @@ def code_digest() -> str:
 
     root = Path(simplehands.__file__).parent
     h = hashlib.sha256(simplehands.__version__.encode())
+    # Another engine release takes other trajectories from the same seeds (see
+    # simplehands.sim.engine): its tables are other tables.
+    h.update(engine_info()["mujoco"].encode())
     files = [p for sub in ("hands", "sim", "geometry") for p in sorted((root / sub).glob("*.py"))]
     # The training grasps' own code: their generator, how a chunk becomes rows, and
     # this module (which preparations a strategy's table holds); not the whole tables
