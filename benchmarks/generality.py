@@ -1,19 +1,13 @@
 """Generality (issue 12, item 4): singulation and pose from the encoders, per part and hand.
 
 For each bin (``prism345:8``, ``box:8``, ``capsule:8`` and a mixed bin) and each hand
-design (``paper-bin``, ``bin``) this builds a small shake+sweep training table of that
-design (the campaign's ``bin_attempt`` tables, :mod:`simplehands.tasks.binpick.tables`),
-fits the localizer with a campaign's settings on the **encoders and actuator only** (no
-wrist load, whatever the design's own sensing), and scores it on a held-out table of
-fresh bins (another seed)::
+design (``paper-bin``, ``bin``), :func:`simplehands.tasks.design.generality.measure_generality`
+trains the localizer on a shake+sweep table of that design, encoders and actuator only,
+and scores it on a held-out table of fresh bins (the same as ``simplehands design
+generality``)::
 
     python benchmarks/generality.py --train 60 --test 40 --workers 1
 
-Per (bin, design), on the held-out grasps: capture = P(exactly one part held);
-accept = the fraction of grasps the localizer accepts (one part, confident);
-class-right = accepted grasps holding one part in the predicted pose class;
-accepted-and-right = accepted grasps holding one part in the right class or within the
-class tolerances of the true pose (``localize.evaluate``). Wilson 95 % intervals on each.
 JSON to ``benchmarks/results/generality.json``.
 """
 
@@ -24,86 +18,11 @@ import json
 import sys
 import time
 from pathlib import Path
-from typing import Any
-
-import numpy as np
 
 from _provenance import provenance
-from simplehands.hands.registry import resolve_hand
-from simplehands.localize import LocalizerSettings
-from simplehands.localize.evaluate import evaluate
-from simplehands.sim.episode import bin_episode
-from simplehands.tables.storage import load
-from simplehands.tasks.binpick import CampaignSpec, check_bin
-from simplehands.tasks.binpick.score import wilson_interval
-from simplehands.tasks.binpick.tables import ensure_table, fit_localizer, table_spec
+from simplehands.tasks.design.generality import BINS, DESIGNS, GeneralitySpec, measure_generality
 
-BINS = ("prism345:8", "box:8", "capsule:8", "prism345:2,box:2,capsule:2,cylinder:2")
-DESIGNS = ("paper-bin", "bin")
 OUT = Path(__file__).resolve().parent / "results" / "generality.json"
-
-
-def _episode(design: Any) -> dict[str, Any]:
-    """The design's episode settings that differ from ``bin_episode()`` (as campaigns)."""
-    base = bin_episode()
-    return {k: v for k, v in design.episode_overrides().items() if getattr(base, k) != v}
-
-
-def _settings() -> LocalizerSettings:
-    """A campaign's localizer settings (``CampaignSpec``'s defaults), encoders only."""
-    c = CampaignSpec()
-    return LocalizerSettings(
-        threshold=c.threshold,
-        position_tol=c.class_position_tol,
-        angle_tol=c.class_angle_tol,
-        min_class_size=c.min_class_size,
-        n_neighbors=c.n_neighbors,
-        use_load=False,
-    )
-
-
-def _rate(k: int, n: int) -> dict[str, Any]:
-    lo, hi = wilson_interval(k, n) if n else (0.0, 1.0)
-    return {"k": k, "n": n, "rate": k / n if n else None, "wilson95": [lo, hi]}
-
-
-def measure(objects: str, name: str, args: argparse.Namespace) -> dict[str, Any]:
-    """Train on one table of ``name``'s grasps of ``objects``, score on another."""
-    design = resolve_hand(name)
-    friction = float(check_bin(objects).friction)
-    paths = []
-    for samples, seed in ((args.train, args.seed), (args.test, args.seed + 1000)):
-        spec = table_spec(
-            "shake+sweep",
-            objects=objects,
-            samples=samples,
-            seed=seed,
-            hand=dict(design.hand.to_dict()),
-            friction=friction,
-            episode=_episode(design),
-            chunk_size=10,
-        )
-        paths.append(ensure_table(spec, args.cache, workers=args.workers, progress=False)[0])
-    model = fit_localizer(paths[0], _settings())
-    test, _spec = load(paths[1])
-    m = evaluate(model, test, rng=np.random.default_rng(args.seed))
-    n = m["samples"]
-    single = int(np.sum(np.minimum(np.asarray(test.column("n_held").to_pylist()), 2) == 1))
-    accepted = round((m["coverage"] or 0.0) * n)
-    right = round((m["accept_precision"] or 0.0) * accepted)
-    class_right = round((m["accept_precision_class"] or 0.0) * accepted)
-    return {
-        "objects": objects,
-        "design": name,
-        "pose_classes": model.n_classes,
-        "capture": _rate(single, n),
-        "accept": _rate(accepted, n),
-        "class_right_of_accepted": _rate(class_right, accepted),
-        "right_of_accepted": _rate(right, accepted),
-        "singulation_accuracy": m["singulation_accuracy"],
-        "confusion": m["confusion"],
-        "pose_error_mm_p50": m["pose_error_mm_p50"],
-    }
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -121,7 +40,8 @@ def main(argv: list[str] | None = None) -> None:
     rows = []
     for objects in args.bins:
         for name in args.designs:
-            rows.append(measure(objects, name, args))
+            spec = GeneralitySpec(objects, name, train=args.train, test=args.test, seed=args.seed)
+            rows.append(measure_generality(spec, cache=args.cache, workers=args.workers))
             r = rows[-1]
             print(
                 f"{objects:40s} {name:9s} capture {r['capture']['rate']:.2f} "

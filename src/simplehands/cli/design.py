@@ -115,3 +115,62 @@ def refine_cmd(out: Path, as_json: bool, **kw: Any) -> None:
         for e in res
     ]
     emit({"refined": res}, as_json, summary="\n".join(lines) or "no design fits")
+
+
+@design.command("generality")
+@click.option(
+    "--objects",
+    "bins",
+    multiple=True,
+    help="A bin's parts, name:count,... (repeat the option) [default: prism345:8, box:8, "
+    "capsule:8 and a mixed bin].",
+)
+@click.option(
+    "--hand",
+    "hands",
+    multiple=True,
+    help="Hand design: a name or FILE.toml (repeat) [default: paper-bin and bin].",
+)
+@click.option("--train", type=int, default=60, show_default=True, help="Training grasps.")
+@click.option("--test", type=int, default=40, show_default=True, help="Held-out grasps.")
+@click.option("--seed", type=int, default=1, show_default=True, help="Training table seed.")
+@click.option("--workers", type=int, default=1, show_default=True, help="Local processes.")
+@click.option(
+    "--cache",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=None,
+    help="Table cache folder (default ~/.cache/simplehands/tables).",
+)
+@json_option
+def generality_cmd(bins: tuple[str, ...], hands: tuple[str, ...], as_json: bool, **kw: Any) -> None:
+    """Singulation and pose from the encoders only, per bin of parts and hand design."""
+    from simplehands.errors import ParameterError
+    from simplehands.tasks.design.generality import (
+        BINS,
+        DESIGNS,
+        GeneralitySpec,
+        measure_generality,
+    )
+
+    if kw["workers"] < 0:
+        raise ParameterError("--workers", kw["workers"], "an integer >= 0")
+    specs = [
+        GeneralitySpec(objects=b, design=h, train=kw["train"], test=kw["test"], seed=kw["seed"])
+        for b in bins or BINS
+        for h in hands or DESIGNS
+    ]  # every spec is checked before the first grasp
+    rows = [measure_generality(s, cache=kw["cache"], workers=kw["workers"]) for s in specs]
+    emit({"rows": rows}, as_json, summary="\n".join(_generality_line(r) for r in rows))
+
+
+def _generality_line(r: dict[str, Any]) -> str:
+    """One row as text: captured, accepted, right of the accepted, counted right."""
+
+    def frac(c: dict[str, Any]) -> str:
+        return f"{c['k']}/{c['n']}"
+
+    return (
+        f"{r['objects']} {r['design']}: one part held {frac(r['capture'])}, accepted "
+        f"{frac(r['accept'])}, right of accepted {frac(r['right_of_accepted'])}, "
+        f"count right {r['singulation_accuracy']:.1%}"
+    )
