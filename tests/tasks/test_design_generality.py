@@ -3,7 +3,8 @@
 The headline claim (README, docs/results/generality.md): from the encoders and the
 actuator alone, ``paper-bin`` counts the parts it holds right in 97.5-100 % of
 shake+sweep grasps of every bin, and on prisms it accepts some grasps, each in the
-right pose class (9 of 9 with a 60-grasp table, 18 of 18 with 150). Bin outcomes are
+right pose class (9 of 9 with a 60-grasp table, 18 of 18 with 150; how many it accepts
+varies with the training table: 0 to 12 of 30 across seeds). Bin outcomes are
 chaotic and CPU-dependent, so the test asserts bounds on counts over 30 held-out
 bins, each stated with the chance that a hand at the measured rates fails it.
 """
@@ -54,7 +55,7 @@ def test_the_command_refuses_bad_input_in_one_line(
 
 
 @pytest.mark.integration
-def test_paper_bin_counts_and_localizes_prisms_from_the_encoders(tmp_path: Path) -> None:
+def test_paper_bin_counts_prisms_and_accepts_only_right_poses_from_the_encoders(tmp_path: Path) -> None:
     spec = GeneralitySpec("prism345:8", "paper-bin", train=60, test=30, seed=1)
     r = measure_generality(spec, cache=tmp_path, workers=1)
     n = r["capture"]["n"]
@@ -65,10 +66,10 @@ def test_paper_bin_counts_and_localizes_prisms_from_the_encoders(tmp_path: Path)
     # Some prisms are held alone (24 of 40 measured): at a true rate of 40 %, fewer than
     # 6 of 30 has a chance of 1.7 %.
     assert r["capture"]["k"] >= 6
-    # Accepted 9 of 40 with the same 60-grasp table size, 18 of 40 with 150 (a 40-grasp
-    # table forms too few pose classes to accept any): at a true 12 %, no accept in 30
-    # has a chance of 2 %; every accepted one in the right class, measured 27 of 27: at
-    # a true 98 % two or more wrong of ~10 has a chance under 2 %.
+    # Whether any grasp is accepted depends on how many pose classes the 60-grasp table
+    # forms: 0, 3, 12 and 0 of 30 on seeds 2-5 (benchmarks/runs/generality_prism_seeds.json),
+    # so acceptance is not asserted here. What is: an accepted grasp is in the right pose
+    # class (27 of 27 and 15 of 15 measured): at a true 98 %, two or more wrong of ~12
+    # has a chance under 2.5 %.
     accepted = r["accept"]["k"]
-    assert accepted >= 1, r
     assert r["right_of_accepted"]["k"] >= accepted - 1, r
