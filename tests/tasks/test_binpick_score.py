@@ -13,6 +13,7 @@ from simplehands.tasks.binpick.score import (
     Z95,
     decision_outcome,
     summarize,
+    trial_bootstrap_interval,
     wilson_interval,
 )
 
@@ -120,3 +121,52 @@ def test_outcome_enum_is_its_string_and_records_save_plain_strings() -> None:
         assert back.outcome is outcome and back.to_dict() == d
     with pytest.raises(ValueError, match="'accepted'"):
         AttemptRecord(**act, accept=True, outcome="accepted", count=1, sim_time=1.0)  # type: ignore[arg-type]
+
+
+def test_the_trial_bootstrap_is_wider_than_wilson_when_trials_cluster() -> None:
+    """Ten trials that succeed at the first attempt and ten that fail all four: 10 of
+    50 attempts. Wilson on attempts assumes 50 independent draws; the trials are the
+    independent unit, and the resampled ratio ranges with the share of good trials
+    (its exact distribution: k good trials of 20 give k / (k + 4 (20 - k)))."""
+    succ = [1] * 10 + [0] * 10
+    att = [1] * 10 + [4] * 10
+    low, high = trial_bootstrap_interval(succ, att)
+    w_low, w_high = wilson_interval(10, 50)
+    # Exact: r(14) - r(6) = 0.272 against Wilson's 0.218 (1.25x).
+    assert high - low > 1.2 * (w_high - w_low)
+
+    # The ratio at the binomial 2.5 % / 97.5 % points of k ~ Bin(20, 0.5) (k = 6, 14)
+    # brackets the percentile bounds within one step of k.
+    def r(k: int) -> float:
+        return k / (k + 4 * (20 - k))
+
+    assert r(5) <= low <= r(7) and r(13) <= high <= r(15)
+    assert trial_bootstrap_interval(succ, att) == (low, high)  # seeded: reproducible
+
+
+def test_the_trial_bootstrap_agrees_with_wilson_for_one_attempt_a_trial() -> None:
+    """One attempt a trial: attempts are trials, so both intervals estimate the same
+    binomial proportion (the percentile bootstrap is a little narrower at n = 100)."""
+    succ = [1] * 30 + [0] * 70
+    low, high = trial_bootstrap_interval(succ, [1] * 100)
+    w_low, w_high = wilson_interval(30, 100)
+    assert abs(low - w_low) < 0.03 and abs(high - w_high) < 0.03
+
+
+def test_the_trial_bootstrap_of_degenerate_campaigns() -> None:
+    # No success in 20 trials: Wilson of 0 in 20 trials, not a zero-width interval.
+    assert trial_bootstrap_interval([0] * 20, [4] * 20) == wilson_interval(0, 20)
+    assert trial_bootstrap_interval([1] * 5, [1] * 5) == wilson_interval(5, 5)
+    assert trial_bootstrap_interval([1], [3]) == (0.0, 1.0)
+    assert trial_bootstrap_interval([], []) == (0.0, 1.0)
+
+
+def test_the_summary_has_the_trial_interval() -> None:
+    recs = [
+        {"outcome": "true_accept" if t < 3 else "correct_reject", "sim_time": 1.0, "trial": t,
+         "attempt": 1}
+        for t in range(6)
+    ]  # fmt: skip
+    summ = summarize(recs, trials=8)  # two trials made no attempt
+    succ, att = [1, 1, 1, 0, 0, 0, 0, 0], [1, 1, 1, 1, 1, 1, 0, 0]
+    assert summ["ci95_by_trial"] == list(trial_bootstrap_interval(succ, att))

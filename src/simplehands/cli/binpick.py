@@ -17,6 +17,7 @@ from simplehands.cli.output import emit, json_option
 JSON_KEYS = (
     "success_per_attempt",
     "ci95",
+    "ci95_by_trial",
     "false_accept_rate",
     "attempts",
     "successes",

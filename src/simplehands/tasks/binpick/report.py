@@ -100,6 +100,7 @@ TABLE_COLUMNS = (
     ("successes", "successes", "{:d}"),
     ("success_per_attempt", "success / attempt", "{:.1%}"),
     ("ci95", "95% CI (Wilson)", "ci"),
+    ("ci95_by_trial", "95% CI (by trial)", "ci"),
     ("false_accept_rate", "false accepts / accepts", "{:.1%}"),
     ("attempts_per_success", "attempts / success", "{:.2f}"),
     ("success_per_close", "success / close", "{:.1%}"),

@@ -173,6 +173,57 @@ def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float,
     return (low, high)
 
 
+#: Resamples of the trial bootstrap (its bounds move by about 0.3 points between
+#: bootstrap seeds at 20 trials, far less than the interval's width).
+BOOTSTRAP_RESAMPLES = 2000
+
+
+def trial_bootstrap_interval(
+    successes: NDArray[np.int_] | list[int], attempts: NDArray[np.int_] | list[int]
+) -> tuple[float, float]:
+    """95 % interval of success per attempt that treats the trial, not the attempt, as
+    the independent unit.
+
+    The attempts of one trial grasp one bin, so they are not independent: a bin that
+    defeats one grasp tends to defeat the next, and the Wilson interval on attempts
+    (which assumes independent attempts) is then too narrow. This resamples whole trials
+    (a percentile bootstrap of the ratio sum(successes) / sum(attempts), ``scipy.stats.
+    bootstrap``, a fixed seed so a summary is reproducible). Where every resample gives
+    the same ratio (no success, or every attempt a success) it returns the Wilson
+    interval of ``sum(successes)`` in ``len(trials)`` trials, the sample size that is
+    really independent.
+
+    Parameters
+    ----------
+    successes, attempts : sequence of int
+        Per trial: true accepts, and attempts made.
+    """
+    from scipy.stats import bootstrap
+
+    s = np.asarray(successes, dtype=float)
+    a = np.asarray(attempts, dtype=float)
+    n = len(s)
+    if n < 2 or a.sum() == 0:
+        return (0.0, 1.0)
+    if s.sum() == 0 or s.sum() == a.sum():
+        return wilson_interval(int(s.sum()), n)
+
+    def ratio(s_: NDArray[Any], a_: NDArray[Any], axis: int = -1) -> NDArray[Any]:
+        den = a_.sum(axis=axis)
+        return np.where(den > 0, s_.sum(axis=axis) / np.maximum(den, 1), 0.0)
+
+    res = bootstrap(
+        (s, a),
+        ratio,
+        paired=True,
+        vectorized=True,
+        n_resamples=BOOTSTRAP_RESAMPLES,
+        method="percentile",
+        random_state=np.random.default_rng(0),
+    )
+    return (float(res.confidence_interval.low), float(res.confidence_interval.high))
+
+
 def _ratio(a: float, b: float) -> float | None:
     return a / b if b else None
 
@@ -209,6 +260,15 @@ def summarize(records: Iterable[Mapping[str, Any]], trials: int) -> dict[str, An
         by_k[int(r["attempt"])][0] += 1
         by_k[int(r["attempt"])][1] += r["outcome"] == Outcome.TRUE_ACCEPT
     trials_done = len({r["trial"] for r in recs if r["outcome"] == Outcome.TRUE_ACCEPT})
+    # Per trial (trials with no attempt count as 0 of 0), for the trial bootstrap.
+    per_trial: dict[int, list[int]] = {t: [0, 0] for t in range(trials)}
+    for r in recs:
+        cell = per_trial.setdefault(int(r["trial"]), [0, 0])
+        cell[0] += r["outcome"] == Outcome.TRUE_ACCEPT
+        cell[1] += 1
+    by_trial = trial_bootstrap_interval(
+        [v[0] for v in per_trial.values()], [v[1] for v in per_trial.values()]
+    )
     return {
         "trials": trials,
         "attempts": attempts,
@@ -216,6 +276,7 @@ def summarize(records: Iterable[Mapping[str, Any]], trials: int) -> dict[str, An
         "accepts": accepts,
         "success_per_attempt": _ratio(successes, attempts),
         "ci95": [low, high],
+        "ci95_by_trial": list(by_trial),
         "false_accept_rate": _ratio(counts[Outcome.FALSE_ACCEPT], accepts),
         "trial_success_rate": _ratio(trials_done, trials),
         "attempts_per_success": _ratio(attempts, successes),
