@@ -7,7 +7,8 @@ handle instead of the body, and point B1 where capture failed" (Sec. 3.2).
 
 :func:`cluster_table` clusters the encoder vectors **without labels** with scikit-learn's
 HDBSCAN (density-based: it finds the number of clusters itself and leaves points of low
-density as noise, which is exactly the outlier notion of the figure). Only afterwards are
+density as noise, which is exactly the outlier notion of the figure), each encoder first
+put on unit variance over the table (:func:`standardized`). Only afterwards are
 the labels read: each cluster's dominant resting pose, its purity (the share of its
 grasps whose object rested in that pose) and its spread (RMS distance to its mean,
 rad). Each noise point is explained from the simulator's record (the ``record`` column
@@ -35,6 +36,26 @@ from simplehands.errors import ParameterError
 #: docs/guide/section3.md.
 MIN_CLUSTER_SHARE = 0.05
 MIN_CLUSTER_FLOOR = 5
+#: Smallest encoder scale (rad) in :func:`standardized`: one step of a 12-bit joint
+#: encoder (the Barrett's), below which a column's variation is quantization noise.
+SCALE_FLOOR = 2.0 * math.pi / 4096.0
+
+
+def standardized(enc: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Each encoder column over its standard deviation in the table (no labels used).
+
+    Density clustering measures distance, and the Barrett's joints move by very
+    different amounts (measured on 60-grasp mug tables): the spread joint, commanded
+    to 0, reads 0.03-0.05 rad on a standing or inverted mug and 0-0.002 on a lying
+    one, while a proximal joint varies by 0.1 rad within one pose. In radians the spread joint's
+    signal is lost beside the proximal ones (measured: side grasps whose third finger
+    tripped read as upright ones, purity 57 % and 88 % on two of ten 60-grasp tables);
+    on unit variance each joint weighs alike, and no cluster of the same ten tables is
+    below 92 % (docs/guide/section3.md). A column that varies by less than
+    :data:`SCALE_FLOOR` is divided by that floor, so encoder noise is not blown up.
+    """
+    scale = np.maximum(enc.std(axis=0), SCALE_FLOOR)
+    return (enc - enc.mean(axis=0)) / scale
 
 
 @dataclass(frozen=True, slots=True)
@@ -155,6 +176,7 @@ def cluster_table(
     table: Any,
     *,
     min_cluster_size: int | None = None,
+    standardize: bool = True,
 ) -> ClusterReport:
     """Cluster a grasp table's encoders without labels; report clusters and outliers.
 
@@ -164,6 +186,9 @@ def cluster_table(
         A grasp table (``simplehands.tables.storage.load``), any hand.
     min_cluster_size : int, optional
         HDBSCAN's smallest cluster; default ``max(5, 5 % of the rows)``.
+    standardize : bool
+        Cluster the encoders on unit variance (:func:`standardized`, the default) or
+        in radians as they are (kept to compare the two).
 
     Returns
     -------
@@ -194,7 +219,7 @@ def cluster_table(
         raise ParameterError("min_cluster_size", mcs, f"an integer in [2, {max(2, n)}]")
     labels = np.full(len(ids), -1, dtype=np.int64)
     if n >= mcs:
-        labels[ok] = HDBSCAN(min_cluster_size=mcs, copy=True).fit_predict(enc)
+        labels[ok] = HDBSCAN(min_cluster_size=mcs, copy=True).fit_predict(standardized(enc) if standardize else enc)
     poses = resting_labels(table)
     records = table.column("record").to_pylist() if "record" in table.column_names else None
     success = table.column("success").to_pylist()
