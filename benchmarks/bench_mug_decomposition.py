@@ -8,7 +8,12 @@ manifold surface, and the revolved cup is one):
    time to build them and their volume against the closed form of the polygonal cup;
 2. CoACD (its default threshold, as ``geometry.mesh`` uses it) on the cup's closed
    triangle surface: time, part count, and the volume of the union of its hulls (the
-   hulls overlap little; their summed volume is what a simulator's contacts see).
+   hulls overlap little; their summed volume is what a simulator's contacts see);
+3. with ``--sweep``: CoACD under several settings (threshold, preprocess resolution,
+   most hulls; the rest as ``geometry.mesh.COACD_SEARCH``) on two inputs, the closed cup
+   and the whole mug as a user's broken file gives it to ``mesh:PATH`` (its 23 convex
+   parts in one surface soup with a hole, merged as ``geometry.mesh`` merges it): time,
+   parts and summed hull volume against the solid's.
 
 Prints and writes one JSON object.
 """
@@ -53,7 +58,65 @@ def cup_surface(mug: object, n: int) -> tuple[np.ndarray, np.ndarray]:
     return np.array(verts), np.array(faces)
 
 
-def main() -> dict[str, object]:
+#: The settings compared by ``--sweep``: (threshold, preprocess_resolution, max hulls).
+SWEEP = (
+    (0.05, 30, 32),
+    (0.05, 50, 32),
+    (0.05, 80, 32),
+    (0.05, 50, 64),
+    (0.03, 50, 64),
+)
+
+
+def broken_mug(mug: object) -> tuple[np.ndarray, np.ndarray, float]:
+    """The mug as ``tests/tables/test_barrett_generators.py`` breaks it: its convex parts
+    concatenated into one surface with two triangles removed, vertices merged; and the
+    solid's volume (m^3)."""
+    import trimesh
+
+    from simplehands.geometry.mug import convex_mass_properties
+
+    parts = [np.asarray(s.vertices, dtype=np.float64) for s in mug.shapes()]  # type: ignore[attr-defined]
+    joined = trimesh.util.concatenate([trimesh.Trimesh(vertices=p).convex_hull for p in parts])
+    soup = trimesh.Trimesh(joined.vertices, joined.faces[2:], process=True)
+    volume = sum(convex_mass_properties(p)[0] for p in parts)
+    return np.asarray(soup.vertices), np.asarray(soup.faces), float(volume)
+
+
+def sweep(inputs: dict[str, tuple[np.ndarray, np.ndarray, float]]) -> list[dict[str, object]]:
+    """CoACD under each of :data:`SWEEP` on each input; CPU and wall seconds in one run."""
+    import coacd
+    import trimesh
+
+    from simplehands.geometry.mesh import COACD_SEARCH
+
+    rows: list[dict[str, object]] = []
+    for name, (verts, faces, volume) in inputs.items():
+        for threshold, prep, most in SWEEP:
+            settings = {**COACD_SEARCH, "preprocess_resolution": prep}
+            t0, c0 = time.perf_counter(), time.process_time()
+            parts = coacd.run_coacd(
+                coacd.Mesh(verts, faces), threshold=threshold, max_convex_hull=most, **settings
+            )
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+            v = sum(float(trimesh.convex.convex_hull(p[0]).volume) for p in parts)
+            rows.append(
+                {
+                    "input": name,
+                    "threshold": threshold,
+                    "preprocess_resolution": prep,
+                    "max_convex_hull": most,
+                    "parts": len(parts),
+                    "cpu_seconds": cpu,
+                    "wall_seconds": wall,
+                    "volume_rel_error": v / volume - 1.0,
+                }
+            )
+            print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
+    return rows
+
+
+def main(*, with_sweep: bool = False) -> dict[str, object]:
     import coacd
     import trimesh
 
@@ -90,13 +153,21 @@ def main() -> dict[str, object]:
         },
         "speedup": t_coacd / t_exact,
     }
+    if with_sweep:
+        result["sweep"] = sweep(
+            {
+                "closed_cup": (np.asarray(surface.vertices), np.asarray(surface.faces), v_surface),
+                "broken_mug": broken_mug(mug),
+            }
+        )
     return result
 
 
 if __name__ == "__main__":
-    res = main()
+    args = [a for a in sys.argv[1:] if a != "--sweep"]
+    res = main(with_sweep="--sweep" in sys.argv[1:])
     text = json.dumps(res, indent=2)
     print(text)
-    if len(sys.argv) > 1:
-        with open(sys.argv[1], "w", encoding="utf-8") as f:
+    if args:
+        with open(args[0], "w", encoding="utf-8") as f:
             f.write(text + "\n")

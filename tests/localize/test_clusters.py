@@ -12,7 +12,7 @@ from click.testing import CliRunner
 
 from simplehands.cli.main import cli
 from simplehands.errors import ParameterError
-from simplehands.localize.clusters import cluster_table, rms_spread
+from simplehands.localize.clusters import cluster_table, rms_spread, standardized
 
 #: Blob standard deviation (rad) and centre distance: separated by 30 sigma.
 SIGMA = 0.01
@@ -64,6 +64,45 @@ def test_finds_the_blobs_without_labels_and_explains_the_outliers() -> None:
     assert reasons[60].startswith("failed capture")
     assert reasons[61].startswith("finger on the handle")
     assert reasons[62].startswith("no handle contact or failed capture: inverted pose")
+
+
+def _two_poses(seed: int) -> pa.Table:
+    """Two poses told apart only by a joint that moves little (0.04 rad apart, 2 mrad
+    noise, like the Barrett's spread joint on a standing against a lying mug), beside
+    two joints that vary by 0.2 rad within each pose and carry no pose signal."""
+    rng = np.random.default_rng(seed)
+    n = 30
+    spread = np.r_[rng.normal(0.04, 0.002, n), rng.normal(0.0, 0.002, n)]
+    free = rng.uniform(0.0, 0.2, (2 * n, 2))
+    enc = np.column_stack([spread, free])
+    return pa.table(
+        {
+            "sample_id": list(range(2 * n)),
+            "encoders": enc.tolist(),
+            "status": ["ok"] * (2 * n),
+            "success": [True] * (2 * n),
+            "record": [json.dumps({"resting_pose": p}) for p in ["upright"] * n + ["side"] * n],
+        }
+    )
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_joint_that_moves_little_still_separates_poses(seed: int) -> None:
+    """On unit-variance encoders the low-variance joint separates the poses (each
+    cluster pure); in radians it is lost beside the free joints, and clusters mix."""
+    table = _two_poses(seed)
+    report = cluster_table(table)
+    assert {c.resting_pose for c in report.clusters} == {"upright", "side"}
+    assert all(c.purity == 1.0 for c in report.clusters)
+    raw = cluster_table(table, standardize=False)
+    assert min((c.purity for c in raw.clusters), default=0.0) < 0.9
+
+
+def test_standardized_floors_a_constant_column() -> None:
+    enc = np.array([[0.0, 0.0], [0.0, 1.0], [1e-6, 2.0]])
+    z = standardized(enc)
+    np.testing.assert_allclose(z[:, 1].std(), 1.0)
+    assert np.abs(z[:, 0]).max() < 1e-2  # 1 urad is far below one encoder step
 
 
 def test_spread_and_bad_input() -> None:
@@ -118,11 +157,13 @@ def test_cli_on_a_small_barrett_table(tmp_path: Path) -> None:
     assert png.read_bytes()[:4] == b"\x89PNG"
 
 
-#: Bounds for the slow statistical test (three seeds of 60 grasps, measured 98.6 % pooled
-#: purity, lowest cluster 88.9 %): the purity of the pooled clustered grasps, and of any
-#: single cluster (one seed's chaotic outcome may dip below the issue's 90 %).
-POOLED_PURITY = 0.9
-CLUSTER_PURITY = 0.8
+#: Bounds for the slow statistical test, the purity of the pooled clustered grasps and of
+#: any single cluster. Measured on 20 seeds of 60 grasps (benchmarks/section3_purity.py,
+#: benchmarks/runs/section3/purity.json): 99.3 % pooled, lowest cluster 91.7 %, 100 % on
+#: these three seeds. One seed's chaotic outcome on another CPU may still dip a cluster
+#: below the issue's 90 %, hence the margin on the single cluster.
+POOLED_PURITY = 0.95
+CLUSTER_PURITY = 0.85
 
 
 @pytest.mark.slow

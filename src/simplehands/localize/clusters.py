@@ -219,7 +219,9 @@ def cluster_table(
         raise ParameterError("min_cluster_size", mcs, f"an integer in [2, {max(2, n)}]")
     labels = np.full(len(ids), -1, dtype=np.int64)
     if n >= mcs:
-        labels[ok] = HDBSCAN(min_cluster_size=mcs, copy=True).fit_predict(standardized(enc) if standardize else enc)
+        labels[ok] = HDBSCAN(min_cluster_size=mcs, copy=True).fit_predict(
+            standardized(enc) if standardize else enc
+        )
     poses = resting_labels(table)
     records = table.column("record").to_pylist() if "record" in table.column_names else None
     success = table.column("success").to_pylist()
