@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from simplehands._atomic import save_figure_atomic
+from simplehands.localize.clusters import rms_spread
 
 #: Neighbours that vote in the ambiguity measure (Fig. 12).
 AMBIGUITY_NEIGHBORS = 9
@@ -36,6 +37,70 @@ def records_of(table: Any) -> list[dict[str, Any]]:
     return [json.loads(r) if r else {} for r in table.column("record").to_pylist()]
 
 
+def basin_keys(records: list[dict[str, Any]]) -> list[str]:
+    """Each row's basin: the rest it started in (the body axis that points down, to
+    0.1) and its TorqueSwitch state."""
+    from simplehands.geometry.rotations import quat_conjugate, quat_rotate
+
+    keys = []
+    for r in records:
+        q = r.get("object_pose_before", [math.nan] * 7)[3:]
+        down = np.round(quat_rotate(quat_conjugate(q), [0.0, 0.0, -1.0]), 1) + 0.0
+        keys.append(f"{down.tolist()} {[bool(b) for b in r.get('broke_away', [])]}")
+    return keys
+
+
+def label_shrink(labels: Any, before: Any, after: Any) -> float:
+    """Size-weighted RMS spread before over after within each label's rows."""
+    labels = np.asarray(labels)
+    groups = []
+    for lab in sorted(set(labels.tolist())):
+        m = labels == lab
+        groups.append(
+            {
+                "size": int(m.sum()),
+                "spread_before": rms_spread(before[m]),
+                "spread_after": rms_spread(after[m]),
+            }
+        )
+    return _weighted_shrink(groups)
+
+
+def between_share(labels: Any, basins: list[str], after: Any) -> float:
+    """Over the rows with a label >= 0: the share of their squared refined spread about
+    their label's mean that lies between the means of the basins within each label
+    (the law of total variance)."""
+    labels, keys = np.asarray(labels), np.asarray(basins)
+    total = between = 0.0
+    for lab in set(labels.tolist()) - {-1}:
+        m = labels == lab
+        mean = after[m].mean(axis=0)
+        total += float(np.sum((after[m] - mean) ** 2))
+        for key in set(keys[m].tolist()):
+            mk = m & (keys == key)
+            between += int(mk.sum()) * float(np.sum((after[mk].mean(axis=0) - mean) ** 2))
+    return between / total if total > 0 else math.nan
+
+
+def _per_group(clusters: Any, ids: Any, before: Any, after: Any) -> list[dict[str, Any]]:
+    """Each cluster's members' spread before and after refinement."""
+    out = []
+    for c in clusters:
+        member = np.isin(ids, c.sample_ids)
+        s0, s1 = rms_spread(before[member]), rms_spread(after[member])
+        out.append(
+            {
+                "resting_pose": c.resting_pose,
+                "size": c.size,
+                "purity": c.purity,
+                "spread_before": s0,
+                "spread_after": s1,
+                "shrink": s0 / s1 if s1 > 0 else math.inf,
+            }
+        )
+    return out
+
+
 def basin_shrink(
     records: list[dict[str, Any]], before: Any, after: Any, *, min_size: int = 3
 ) -> dict[str, Any]:
@@ -43,14 +108,8 @@ def basin_shrink(
     the same rest (the body axis that points down, to 0.1) with the same TorqueSwitch
     state. Groups of at least ``min_size`` rows; size-weighted RMS spread before over
     after (docs/derivations/barrett-refine.md)."""
-    from simplehands.geometry.rotations import quat_conjugate, quat_rotate
-    from simplehands.localize.clusters import rms_spread
 
-    keys = []
-    for r in records:
-        q = r.get("object_pose_before", [math.nan] * 7)[3:]
-        down = np.round(quat_rotate(quat_conjugate(q), [0.0, 0.0, -1.0]), 1) + 0.0
-        keys.append(f"{down.tolist()} {[bool(b) for b in r.get('broke_away', [])]}")
+    keys = basin_keys(records)
     groups, num, den = [], 0.0, 0.0
     for key in sorted(set(keys)):
         member = np.array([k == key for k in keys])
@@ -65,9 +124,18 @@ def basin_shrink(
 def fig11(ref: Any, out: Path) -> tuple[dict[str, Any], KinematicTable]:
     """Fig. 11 (``fig11.png``): the kinematic grasps clustered, the same grasps refined;
     the numbers and the table's grasps for Fig. 12."""
-    from simplehands.localize.clusters import cluster_table, resting_labels, rms_spread
+    import pyarrow as pa
+
+    from simplehands.localize.clusters import cluster_table, resting_labels
     from simplehands.plots.section3 import plot_fig11
 
+    # A start that touched the open hand (no clear placement found) is no grasp: its
+    # fingers never closed, it reads all zeros, and it sat in a cluster of its own or
+    # inflated a side cluster's refined spread (3 rows of seed 0's 60). Figs. 11-12
+    # take the grasped rows, told by the table's own ``success``, not by a pose label.
+    grasped = np.array(ref.column("success").to_pylist(), dtype=bool)
+    not_grasped = int((~grasped).sum())
+    ref = ref.filter(pa.array(grasped))
     before = np.array(ref.column("encoders_before").to_pylist(), dtype=np.float64)
     after = np.array(ref.column("encoders").to_pylist(), dtype=np.float64)
     rec_ref = records_of(ref)
@@ -77,21 +145,9 @@ def fig11(ref: Any, out: Path) -> tuple[dict[str, Any], KinematicTable]:
     rep11 = cluster_table(kin_view)
     ids_ref = np.array(ref.column("sample_id").to_pylist())
     labels_before = np.full(len(ids_ref), -1)
-    per_cluster = []
     for k, c in enumerate(rep11.clusters):
-        member = np.isin(ids_ref, c.sample_ids)
-        labels_before[member] = k
-        s0, s1 = rms_spread(before[member]), rms_spread(after[member])
-        per_cluster.append(
-            {
-                "resting_pose": c.resting_pose,
-                "size": c.size,
-                "purity": c.purity,
-                "spread_before": s0,
-                "spread_after": s1,
-                "shrink": s0 / s1 if s1 > 0 else math.inf,
-            }
-        )
+        labels_before[np.isin(ids_ref, c.sample_ids)] = k
+    per_cluster = _per_group(rep11.clusters, ids_ref, before, after)
     shrink = _weighted_shrink(per_cluster)
     energy = np.array(ref.column("energy").to_pylist(), dtype=np.float64)
     energy0 = np.array([r.get("energy_before", math.nan) for r in rec_ref], dtype=np.float64)
@@ -102,6 +158,8 @@ def fig11(ref: Any, out: Path) -> tuple[dict[str, Any], KinematicTable]:
         ]
     )
     poses_ref = resting_labels(ref)
+    basins = basin_keys(rec_ref)
+    by_refined = _per_group(cluster_table(ref).clusters, ids_ref, before, after)
     save_figure_atomic(
         plot_fig11(offsets, poses_ref, before, labels_before, after, shrink if shrink else 1.0),
         out / "fig11.png",
@@ -109,8 +167,17 @@ def fig11(ref: Any, out: Path) -> tuple[dict[str, Any], KinematicTable]:
     summary = {
         "kinematic_clusters": per_cluster,
         "kinematic_outliers": len(rep11.outliers),
+        "not_grasped": not_grasped,
         "shrink": shrink,
         "shrink_by_basin": basin_shrink(rec_ref, before, after),
+        # The same shrink within the refined table's own clusters (found without
+        # labels on the refined encoders) and within each resting-pose class.
+        "refined_clusters": by_refined,
+        "shrink_by_refined_cluster": _weighted_shrink(by_refined),
+        "shrink_by_class": label_shrink(poses_ref, before, after),
+        # Of the refined spread within each kinematic cluster, the share between the
+        # basins its members went to (1: they collapsed into distinct wells).
+        "between_basin_share": between_share(labels_before, basins, after),
         "energy_raised": int(np.sum(energy > energy0 + 1e-12)),
         "mean_energy_change_J": float(np.nanmean(energy - energy0)),
     }
@@ -191,20 +258,33 @@ def _pose_errors(
         ("kinematic", kin.before, pose_before),
         ("refined", kin.after, pose_after),
     ):
-        _, nn = cKDTree(x).query(enc_dyn[dyn_ok], k=1)
+        dist, nn = cKDTree(x).query(enc_dyn[dyn_ok], k=1)
         err = 1e3 * np.linalg.norm(poses[nn][:, :3] - dyn_pose[dyn_ok][:, :3], axis=1)
+        table_class = np.array(kin.poses)[nn]
         by_class = {}
         for c in classes:
             sel = np.array([p == c for p in poses_dyn[dyn_ok]])
             if sel.any():
+                own = np.array([p == c for p in kin.poses])
                 by_class[c] = {
                     "n": int(sel.sum()),
                     "median_mm": float(np.median(err[sel])),
                     "p90_mm": float(np.percentile(err[sel], 90)),
+                    # Where the mug sits in the hand frame (mean x, y, mm): in the
+                    # dynamic grasps and in the table's grasps of the class.
+                    "dynamic_xy_mm": (1e3 * dyn_pose[dyn_ok][sel, :2].mean(axis=0)).tolist(),
+                    "table_xy_mm": (1e3 * poses[own, :2].mean(axis=0)).tolist(),
                 }
                 if name == "refined":
                     err_after_by_class[c] = err[sel]
-        errors[name] = {"median_mm": float(np.median(err)), "by_class": by_class}
+        errors[name] = {
+            "median_mm": float(np.median(err)),
+            # The share of dynamic grasps whose nearest table grasp is of their class,
+            # and how far (rad) that nearest reading is.
+            "class_right": float(np.mean(table_class == poses_dyn[dyn_ok])),
+            "median_encoder_distance": float(np.median(dist)),
+            "by_class": by_class,
+        }
     return errors, err_after_by_class
 
 
