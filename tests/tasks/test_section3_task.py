@@ -34,3 +34,22 @@ def test_basin_shrink_groups_by_rest_and_torqueswitch_state() -> None:
     out = basin_shrink(records, before, after)
     assert [g["size"] for g in out["basins"]] == [3, 3]  # the lone trip is no basin
     assert abs(out["shrink"] - 20.0) < 1e-9
+
+
+def test_between_basin_share_splits_the_refined_spread() -> None:
+    """One kinematic cluster whose rows went to two wells: all its refined spread lies
+    between the wells (share 1); rows that stay in one well give share 0."""
+    import numpy as np
+
+    from simplehands.tasks.section3.refined import between_share, label_shrink
+
+    after = np.array([[0.0], [0.0], [1.0], [1.0], [5.0], [5.2]])
+    labels = np.array([0, 0, 0, 0, 1, 1])
+    two_wells = ["a", "a", "b", "b", "c", "c"]
+    assert abs(between_share(labels, two_wells, after) - 1.0 / (1.0 + 0.02)) < 1e-12
+    assert between_share(labels, ["a"] * 6, after) == 0.0
+    # label_shrink: sqrt(sum n s_before^2 / sum n s_after^2) over the labels; here
+    # "u": RMS spread 1.25**0.5 -> 0.5 (4 rows), "s": 1 -> 0.1 (2 rows).
+    before = np.array([[0.0], [2.0], [1.0], [3.0], [0.0], [2.0]])
+    want = ((4 * 1.25 + 2 * 1.0) / (4 * 0.25 + 2 * 0.01)) ** 0.5
+    assert abs(label_shrink(["u"] * 4 + ["s"] * 2, before, after) - want) < 1e-12
