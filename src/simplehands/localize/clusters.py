@@ -46,13 +46,14 @@ def standardized(enc: NDArray[np.float64]) -> NDArray[np.float64]:
 
     Density clustering measures distance, and the Barrett's joints move by very
     different amounts (measured on 60-grasp mug tables): the spread joint, commanded
-    to 0, reads 0.03-0.05 rad on a standing or inverted mug and 0-0.002 on a lying
-    one, while a proximal joint varies by 0.1 rad within one pose. In radians the spread joint's
-    signal is lost beside the proximal ones (measured: side grasps whose third finger
-    tripped read as upright ones, purity 57 % and 88 % on two of ten 60-grasp tables);
-    on unit variance each joint weighs alike, and no cluster of the same ten tables is
-    below 92 % (docs/guide/section3.md). A column that varies by less than
-    :data:`SCALE_FLOOR` is divided by that floor, so encoder noise is not blown up.
+    to 0, reads 0.034-0.052 rad on a standing or inverted mug and 0-0.012 on a lying
+    one (5th-95th percentiles), while a proximal joint varies by 0.1 rad within one
+    pose. In radians the spread joint's signal is lost beside the proximal ones: side
+    grasps whose third finger tripped read as upright ones, and a cluster was below
+    90 % pure on 5 of 20 tables (lowest 57 %). On unit variance each joint weighs
+    alike, and no cluster of the same 20 tables is below 91.7 %
+    (docs/guide/section3.md). A column that varies by less than :data:`SCALE_FLOOR`
+    is divided by that floor, so encoder noise is not blown up.
     """
     scale = np.maximum(enc.std(axis=0), SCALE_FLOOR)
     return (enc - enc.mean(axis=0)) / scale
