@@ -90,6 +90,7 @@ def plot_fig11(
     before_labels: NDArray[np.int64],
     after: NDArray[np.float64],
     shrink: float,
+    shrink_refined: float | None = None,
 ) -> Figure:
     """Fig. 11: (a) input samples, (b) kinematic table clustered, (c) after refinement.
 
@@ -102,7 +103,9 @@ def plot_fig11(
     before_labels : (n,) int
         Clusters of the kinematic table (-1 noise).
     shrink : float
-        Measured within-cluster spread ratio, before / after.
+        Measured within-cluster spread ratio, before / after, in the kinematic clusters.
+    shrink_refined : float, optional
+        The same ratio within the refined table's own clusters.
     """
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
     _scatter_poses(axes[0], 1e3 * offsets[:, :2], poses, size=10)
@@ -124,7 +127,10 @@ def plot_fig11(
         ax.set_xlabel("sensor PC 1 (rad)")
         ax.set_ylabel("sensor PC 2 (rad)")
         ax.set_title(title)
-    axes[2].set_title(f"(c) after refinement: spread x{1 / shrink:.2f} (shrink {shrink:.2f})")
+    title = f"(c) after refinement: kinematic clusters shrink {shrink:.2f}x"
+    if shrink_refined is not None:
+        title += f",\nrefined clusters {shrink_refined:.2f}x"
+    axes[2].set_title(title, fontsize=9)
     axes[1].legend(fontsize=6, title="cluster", title_fontsize=7)
     fig.tight_layout()
     return fig

@@ -161,7 +161,15 @@ def fig11(ref: Any, out: Path) -> tuple[dict[str, Any], KinematicTable]:
     basins = basin_keys(rec_ref)
     by_refined = _per_group(cluster_table(ref).clusters, ids_ref, before, after)
     save_figure_atomic(
-        plot_fig11(offsets, poses_ref, before, labels_before, after, shrink if shrink else 1.0),
+        plot_fig11(
+            offsets,
+            poses_ref,
+            before,
+            labels_before,
+            after,
+            shrink if shrink else 1.0,
+            _weighted_shrink(by_refined),
+        ),
         out / "fig11.png",
     )
     summary = {
