@@ -86,6 +86,7 @@ nav:
       - bench_phases: results/bench_phases.md
       - bench_scaling: results/bench_scaling.md
       - bench_mesh: results/bench_mesh.md
+      - bench_mug_decomposition: results/bench_mug_decomposition.md
       - bench_settle_timeouts: results/bench_settle_timeouts.md
       - bench_solver: results/bench_solver.md
       - generality: results/generality.md

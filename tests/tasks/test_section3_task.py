@@ -53,3 +53,29 @@ def test_between_basin_share_splits_the_refined_spread() -> None:
     before = np.array([[0.0], [2.0], [1.0], [3.0], [0.0], [2.0]])
     want = ((4 * 1.25 + 2 * 1.0) / (4 * 0.25 + 2 * 0.01)) ** 0.5
     assert abs(label_shrink(["u"] * 4 + ["s"] * 2, before, after) - want) < 1e-12
+
+
+#: Bounds for the refined-cluster shrink on 30-sample refine tables of seeds 0-2
+#: (measured 5.0x, 8.6x and 8.1x; seeds 3-4: 6.7x and 4.4x; 6.6-13.0x at 60 samples,
+#: docs/derivations/barrett-refine.md): every seed, and their geometric mean.
+SHRINK_EACH = 3.0
+SHRINK_MEAN = 5.0
+
+
+@pytest.mark.slow
+def test_refined_clusters_shrink_and_no_energy_rises(tmp_path: Path) -> None:
+    """Fig. 11's done-when as statistics over three seeds (about 30 s of CPU each)."""
+    import math
+
+    from simplehands.tasks.section3 import _build
+    from simplehands.tasks.section3.refined import fig11
+
+    shrinks = []
+    for seed in (0, 1, 2):
+        ref, _ = _build("refine", tmp_path / str(seed), 30, seed, 0)
+        summary, _ = fig11(ref, tmp_path)
+        assert summary["energy_raised"] == 0
+        assert len(summary["refined_clusters"]) >= 2
+        shrinks.append(summary["shrink_by_refined_cluster"])
+    assert min(shrinks) >= SHRINK_EACH, shrinks
+    assert math.exp(sum(math.log(s) for s in shrinks) / 3) >= SHRINK_MEAN, shrinks

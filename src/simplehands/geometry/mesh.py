@@ -54,10 +54,15 @@ COACD_THRESHOLD = 0.05
 COACD_MAX_PARTS = 32
 
 #: CoACD's search settings besides the threshold (docs/guide/performance.md measures
-#: quality against time): a coarser voxel remesh and a shallower, smaller tree search
-#: than CoACD's defaults, which took minutes on a 2,500-triangle part.
+#: quality against time): a shallower, smaller tree search than CoACD's defaults,
+#: which took minutes on a 2,500-triangle part. The voxel remesh that closes a broken
+#: surface first is CoACD's default, 50 cells across (measured on the mug as a broken
+#: file, benchmarks/bench_mug_decomposition.py --sweep: its hulls' volume +44 % over
+#: the solid in 38 s of CPU, against +61 % in 23 s at 30 cells, whose 3 mm cells are
+#: as thick as the 3.5 mm wall; 80 cells gave +30 % in 81 s). Chosen as the most
+#: accurate within twice the old time; a closed surface is not remeshed.
 COACD_SEARCH = {
-    "preprocess_resolution": 30,
+    "preprocess_resolution": 50,
     "resolution": 1000,
     "mcts_nodes": 10,
     "mcts_iterations": 60,

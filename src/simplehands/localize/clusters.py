@@ -56,7 +56,8 @@ def standardized(enc: NDArray[np.float64]) -> NDArray[np.float64]:
     is divided by that floor, so encoder noise is not blown up.
     """
     scale = np.maximum(enc.std(axis=0), SCALE_FLOOR)
-    return (enc - enc.mean(axis=0)) / scale
+    z: NDArray[np.float64] = (enc - enc.mean(axis=0)) / scale
+    return z
 
 
 @dataclass(frozen=True, slots=True)
