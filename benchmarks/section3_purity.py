@@ -29,27 +29,30 @@ def _seeds(text: str) -> list[int]:
     return list(range(int(lo), int(hi or lo) + 1))
 
 
-def _table(seed: int, samples: int, root: Path) -> Any:
-    from simplehands.hands.barrett import BarrettHandSpec
-    from simplehands.tables.build import build_table
-    from simplehands.tables.spec import TableSpec
+def mug_table(kind: str, seed: int, samples: int, root: Path) -> tuple[Any, Any]:
+    """The table ``root/{dyn,ref}SEED``, built first when it is not there."""
     from simplehands.tables.storage import load
+    from simplehands.tasks.section3 import build_mug_table
 
-    path = root / f"dyn{seed}"
+    path = root / f"{kind[:3]}{seed}"
     if not path.exists():
-        hand = BarrettHandSpec()
-        spec = TableSpec(
-            objects="mug",
-            scene="table",
-            generator="barrett-dynamic",
-            samples=samples,
-            seed=seed,
-            chunk_size=-(-samples // 2),
-            hand=hand.to_dict(),
-            friction=hand.friction,
-        )
-        build_table(spec, path, workers=2, resume=True, progress=False)
-    return load(path)[0]
+        return build_mug_table(kind, path, samples=samples, seed=seed, workers=2)
+    return load(path)
+
+
+def cli_args(argv: list[str], seeds: str) -> argparse.Namespace:
+    """``OUT --seeds A-B --samples N --tables DIR``."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("out")
+    ap.add_argument("--seeds", default=seeds)
+    ap.add_argument("--samples", type=int, default=60)
+    ap.add_argument("--tables", default="section3_tables")
+    return ap.parse_args(argv)
+
+
+def write(out: str, result: dict[str, Any]) -> None:
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    Path(out).write_text(json.dumps(result, indent=2, default=float) + "\n", "utf-8")
 
 
 def _summary(report: Any) -> dict[str, Any]:
@@ -65,16 +68,11 @@ def _summary(report: Any) -> dict[str, Any]:
 def main(argv: list[str]) -> dict[str, Any]:
     from simplehands.localize.clusters import cluster_table
 
-    ap = argparse.ArgumentParser()
-    ap.add_argument("out")
-    ap.add_argument("--seeds", default="0-9")
-    ap.add_argument("--samples", type=int, default=60)
-    ap.add_argument("--tables", default="section3_tables")
-    args = ap.parse_args(argv)
+    args = cli_args(argv, "0-9")
     root = Path(args.tables)
     per_seed = []
     for seed in _seeds(args.seeds):
-        table = _table(seed, args.samples, root)
+        table, _ = mug_table("dynamic", seed, args.samples, root)
         per_seed.append(
             {
                 "seed": seed,
@@ -98,8 +96,7 @@ def main(argv: list[str]) -> dict[str, Any]:
         "totals": totals,
         "per_seed": per_seed,
     }
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    write(args.out, result)
     return result
 
 

@@ -14,7 +14,6 @@ figures go to a scratch folder). Writes one JSON object (evidence, not a benchma
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 import tempfile
@@ -22,37 +21,14 @@ from pathlib import Path
 from typing import Any
 
 from _provenance import provenance
-from section3_purity import _seeds
-
-
-def _table(kind: str, seed: int, samples: int, root: Path) -> tuple[Any, Any]:
-    from simplehands.hands.barrett import BarrettHandSpec
-    from simplehands.tables.build import build_table
-    from simplehands.tables.spec import TableSpec
-    from simplehands.tables.storage import load
-
-    path = root / f"{kind[:3]}{seed}"
-    if not path.exists():
-        hand = BarrettHandSpec()
-        spec = TableSpec(
-            objects="mug",
-            scene="table",
-            generator=f"barrett-{kind}",
-            samples=samples,
-            seed=seed,
-            chunk_size=-(-samples // 2),
-            hand=hand.to_dict(),
-            friction=hand.friction,
-        )
-        build_table(spec, path, workers=2, resume=True, progress=False)
-    return load(path)
+from section3_purity import _seeds, cli_args, mug_table, write
 
 
 def _one(seed: int, samples: int, root: Path, scratch: Path) -> dict[str, Any]:
     from simplehands.tasks.section3.refined import fig11, fig12
 
-    dyn, _ = _table("dynamic", seed, samples, root)
-    ref, ref_spec = _table("refine", seed, samples, root)
+    dyn, _ = mug_table("dynamic", seed, samples, root)
+    ref, ref_spec = mug_table("refine", seed, samples, root)
     f11, kin = fig11(ref, scratch)
     f12 = fig12(dyn, ref_spec, kin, scratch)
     return {
@@ -72,12 +48,7 @@ def _one(seed: int, samples: int, root: Path, scratch: Path) -> dict[str, Any]:
 
 
 def main(argv: list[str]) -> dict[str, Any]:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("out")
-    ap.add_argument("--seeds", default="0-4")
-    ap.add_argument("--samples", type=int, default=60)
-    ap.add_argument("--tables", default="section3_tables")
-    args = ap.parse_args(argv)
+    args = cli_args(argv, "0-4")
     with tempfile.TemporaryDirectory() as scratch:
         per_seed = [
             _one(s, args.samples, Path(args.tables), Path(scratch)) for s in _seeds(args.seeds)
@@ -88,8 +59,7 @@ def main(argv: list[str]) -> dict[str, Any]:
         "samples": args.samples,
         "per_seed": per_seed,
     }
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps(result, indent=2, default=float) + "\n", "utf-8")
+    write(args.out, result)
     return result
 
 

@@ -43,6 +43,7 @@ __all__ = [
     "AMBIGUITY_SHARE",
     "SNAPSHOT_TIME",
     "basin_shrink",
+    "build_mug_table",
     "fig10_file",
     "reproduce",
 ]
@@ -51,7 +52,12 @@ __all__ = [
 SNAPSHOT_TIME = 1.3
 
 
-def _build(kind: str, out: Path, samples: int, seed: int, workers: int) -> tuple[Any, Any]:
+def build_mug_table(
+    kind: str, path: str | Path, *, samples: int, seed: int, workers: int
+) -> tuple[Any, Any]:
+    """Build (or resume) the Barrett mug table of generator ``barrett-{kind}`` into
+    ``path``, as ``table build --hand barrett --object mug --generator KIND`` does, and
+    load it: the table and its spec."""
     from simplehands.hands.barrett import BarrettHandSpec
     from simplehands.tables.build import build_table
     from simplehands.tables.spec import TableSpec
@@ -67,9 +73,12 @@ def _build(kind: str, out: Path, samples: int, seed: int, workers: int) -> tuple
         hand=BarrettHandSpec().to_dict(),
         friction=BarrettHandSpec().friction,
     )
-    path = out / "tables" / kind
     build_table(spec, path, workers=workers, resume=True, progress=False)
     return load(path)
+
+
+def _build(kind: str, out: Path, samples: int, seed: int, workers: int) -> tuple[Any, Any]:
+    return build_mug_table(kind, out / "tables" / kind, samples=samples, seed=seed, workers=workers)
 
 
 def _snapshots(table: Any, report: Any) -> tuple[list[tuple[str, Any]], str]:
