@@ -64,7 +64,8 @@ SHRINK_MEAN = 5.0
 
 @pytest.mark.slow
 def test_refined_clusters_shrink_and_no_energy_rises(tmp_path: Path) -> None:
-    """Fig. 11's done-when as statistics over three seeds (about 30 s of CPU each)."""
+    """Fig. 11's done-when as statistics over three seeds (about 30 s of CPU each; 14
+    minutes of wall time in one process on the loaded 2-core machine, so two workers)."""
     import math
 
     from simplehands.tasks.section3 import _build
@@ -72,7 +73,7 @@ def test_refined_clusters_shrink_and_no_energy_rises(tmp_path: Path) -> None:
 
     shrinks = []
     for seed in (0, 1, 2):
-        ref, _ = _build("refine", tmp_path / str(seed), 30, seed, 0)
+        ref, _ = _build("refine", tmp_path / str(seed), 30, seed, 2)
         summary, _ = fig11(ref, tmp_path)
         assert summary["energy_raised"] == 0
         assert len(summary["refined_clusters"]) >= 2
