@@ -135,7 +135,8 @@ def fig11(ref: Any, out: Path) -> tuple[dict[str, Any], KinematicTable]:
     # take the grasped rows, told by the table's own ``success``, not by a pose label.
     grasped = np.array(ref.column("success").to_pylist(), dtype=bool)
     not_grasped = int((~grasped).sum())
-    ref = ref.filter(pa.array(grasped))
+    if grasped.any():  # a tiny table with no grasp at all is drawn as it is
+        ref = ref.filter(pa.array(grasped))
     before = np.array(ref.column("encoders_before").to_pylist(), dtype=np.float64)
     after = np.array(ref.column("encoders").to_pylist(), dtype=np.float64)
     rec_ref = records_of(ref)
