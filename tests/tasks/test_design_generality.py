@@ -55,7 +55,7 @@ def test_the_command_refuses_bad_input_in_one_line(
 
 
 @pytest.mark.integration
-def test_paper_bin_counts_prisms_and_accepts_only_right_poses_from_the_encoders(tmp_path: Path) -> None:
+def test_paper_bin_counts_prisms_and_accepts_only_right_poses(tmp_path: Path) -> None:
     spec = GeneralitySpec("prism345:8", "paper-bin", train=60, test=30, seed=1)
     r = measure_generality(spec, cache=tmp_path, workers=1)
     n = r["capture"]["n"]
