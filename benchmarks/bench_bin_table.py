@@ -38,7 +38,11 @@ from _provenance import provenance
 from simplehands.hands.simple_hand import bin_hand
 from simplehands.sim import BIN_FRICTION
 from simplehands.tables.chunk import resolve_generator, sample_rng
-from simplehands.tasks.binpick import tables as binpick_tables
+
+try:
+    from simplehands.tasks.binpick import tables as binpick_tables
+except ImportError:  # the baseline 6544049: one module
+    from simplehands.tasks import binpick_tables  # type: ignore[no-redef]
 
 Z95 = 1.959963984540054
 
@@ -54,7 +58,13 @@ def wilson(k: int, n: int) -> tuple[float, float]:
     return (max(mid - half, 0.0), min(mid + half, 1.0))
 
 
-def run(strategy: str, samples: int, seed: int) -> dict[str, Any]:
+def run(
+    strategy: str,
+    samples: int,
+    seed: int,
+    grasps_per_bin: int = 0,
+    episode: dict[str, Any] | None = None,
+) -> dict[str, Any]:
     kwargs: dict[str, Any] = {
         "objects": "cylinder:10",
         "samples": samples,
@@ -62,6 +72,13 @@ def run(strategy: str, samples: int, seed: int) -> dict[str, Any]:
         "hand": bin_hand().to_dict(),
         "friction": BIN_FRICTION,
     }
+    if (
+        grasps_per_bin
+        and "grasps_per_bin" in inspect.signature(binpick_tables.table_spec).parameters
+    ):
+        kwargs["grasps_per_bin"] = grasps_per_bin  # code that predates it: a fresh bin a row
+    if episode:
+        kwargs["episode"] = episode  # bin_episode() overrides
     spec = binpick_tables.table_spec(strategy, **kwargs)
     # The spec names its generator (bin_attempt here, a module:function in 6544049).
     fn = resolve_generator(spec.generator)
@@ -82,6 +99,7 @@ def run(strategy: str, samples: int, seed: int) -> dict[str, Any]:
         "strategy": strategy,
         "samples": samples,
         "grasps_per_bin": getattr(spec, "grasps_per_bin", 1),
+        "episode": episode or {},
         "cpu_seconds": float(sum(cpu)),
         "grasps_per_cpu_second": samples / float(sum(cpu)),
         "mean_row_steps": float(np.mean(steps)),
@@ -107,6 +125,10 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--strategies", default="shake+sweep,plain,shake,sweep")
     ap.add_argument("--label", default="this code")
+    ap.add_argument("--episode", default="{}", help="JSON: bin_episode() overrides")
+    ap.add_argument(
+        "--grasps-per-bin", type=int, default=0, help="0: the table's default (GRASPS_PER_BIN)"
+    )
     ap.add_argument(
         "--out", default=str(Path(__file__).resolve().parent / "results" / "bench_bin_table.json")
     )
@@ -115,7 +137,9 @@ def main(argv: list[str] | None = None) -> None:
     t0 = time.perf_counter()
     results: list[dict[str, Any]] = []
     for strategy in args.strategies.split(","):
-        results.append(run(strategy, args.samples, args.seed))
+        results.append(
+            run(strategy, args.samples, args.seed, args.grasps_per_bin, json.loads(args.episode))
+        )
         _write(args, results, time.perf_counter() - t0)  # after each: a long run keeps its part
         r = results[-1]
         print(

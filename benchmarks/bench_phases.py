@@ -36,9 +36,10 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument(
         "--out", default=str(Path(__file__).resolve().parent / "results" / "bench_phases.json")
     )
+    ap.add_argument("--episode", default="{}", help="JSON: bin_episode() overrides")
     args = ap.parse_args(argv)
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    hand, ep = bin_hand(), bin_episode()
+    hand, ep = bin_hand(), bin_episode(**json.loads(args.episode))
     scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:10"), friction=BIN_FRICTION)
     speed, offset = ep.reach_speed, ep.sweep_grasp_offset
     steps = {p: 0 for p in PHASES}
@@ -66,6 +67,7 @@ def main(argv: list[str] | None = None) -> None:
         "benchmark": "bench_phases",
         "provenance": provenance(),
         "grasps": args.grasps,
+        "episode": json.loads(args.episode),
         "machine": {"platform": platform.platform(), "load_before": os.getloadavg()},
         "phases": {
             p: {

@@ -297,7 +297,7 @@ def close(runner: Runner, ep: EpisodeSpec) -> bool:
         False if the settle detector timed out.
     """
     ph = runner.physics
-    ramp = ph.start_close()
+    ramp = ph.start_close(ep.close_time)
     return _settle(runner, ep, ph.time + ramp)
 
 

@@ -57,6 +57,9 @@ class EpisodeSpec:
     sweep_grasp_offset : float, m
         After a sweep, how far from the sweep's end toward the bin centre (+x) the
         grasp of :func:`run_grasp` goes when ``grasp_xy`` is ``None``.
+    close_time : float, s, optional
+        Duration of the closing actuators' ramp; ``None`` takes the hand's
+        ``close_time``.
     """
 
     reach_speed: float = 0.2  # (real) a careful approach
@@ -73,8 +76,18 @@ class EpisodeSpec:
     grasp_xy: tuple[float, float] | None = None
     grasp_yaw: float = 0.0
     sweep_grasp_offset: float = 0.0  # (paper) Fig. 3: the grasp follows the sweep
+    close_time: float | None = None
 
     def __post_init__(self) -> None:
+        if isinstance(self.settle, dict):  # from a table spec's or a config's episode
+            try:
+                object.__setattr__(self, "settle", SettleCriteria(**self.settle))
+            except TypeError as exc:
+                raise ParameterError(
+                    "settle", self.settle, f"SettleCriteria fields ({exc})"
+                ) from None
+        if not isinstance(self.settle, SettleCriteria):
+            raise ParameterError("settle", self.settle, "a SettleCriteria or a dict of its fields")
         for name in ("reach_speed", "lift_height", "lift_speed", "penetration_tol"):
             object.__setattr__(self, name, check_positive(name, getattr(self, name)))
         for name in ("press", "bin_settle_time"):
@@ -89,6 +102,8 @@ class EpisodeSpec:
             if len(xy) != 2 or not all(math.isfinite(v) for v in xy):
                 raise ParameterError("grasp_xy", self.grasp_xy, "two finite numbers (m)")
             object.__setattr__(self, "grasp_xy", xy)
+        if self.close_time is not None:
+            object.__setattr__(self, "close_time", check_positive("close_time", self.close_time))
         object.__setattr__(self, "grasp_yaw", check_finite("grasp_yaw", self.grasp_yaw))
         object.__setattr__(
             self, "sweep_grasp_offset", check_finite("sweep_grasp_offset", self.sweep_grasp_offset)

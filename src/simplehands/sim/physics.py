@@ -235,10 +235,15 @@ class Physics(Readings):
         self._d.act[self._wrist_act] = target
         mujoco.mj_forward(self._m, self._d)
 
-    def start_close(self) -> float:
-        """Start the actuator ramp; returns its duration (s)."""
-        self._d.ctrl[self._close_act] = self._close_speed
-        return self.hand.close_time
+    def start_close(self, duration: float | None = None) -> float:
+        """Start the actuator ramp to the closing command over ``duration`` (s; the
+        hand's ``close_time`` by default); returns the duration."""
+        if duration is None:
+            self._d.ctrl[self._close_act] = self._close_speed
+            return self.hand.close_time
+        travel = self._close_target - self.hand.open_angle
+        self._d.ctrl[self._close_act] = travel / duration
+        return float(duration)
 
     def start_open(self) -> float:
         """Ramp the closing actuators back to the open command at the closing speed;
@@ -306,8 +311,12 @@ class Physics(Readings):
     def penetrates(self, tol: float) -> bool:
         """Whether any contact interpenetrates deeper than ``tol`` (m) now: the
         per-chunk test, without a reduction (:meth:`penetration` gives the depth)."""
+        # The contact rows of the constraint arrays (after the equality, friction and
+        # limit rows) carry each contact's distance (every row of a pyramidal cone
+        # the same): reading ``efc_pos`` costs a third of building ``d.contact``.
         d = self._d
-        return bool(d.ncon) and bool(np.count_nonzero(d.contact.dist < -tol))
+        lo = d.ne + d.nf + d.nl
+        return d.nefc > lo and bool(np.count_nonzero(d.efc_pos[lo:] < -tol))
 
     def any_warning(self) -> bool:
         """True if MuJoCo has raised any warning since the reset."""
