@@ -28,8 +28,8 @@ from simplehands.geometry import parse_object_counts
 from simplehands.hands.simple_hand import bin_hand
 from simplehands.sim import BIN_FRICTION, SceneSpec, bin_episode, close, reach, withdraw
 from simplehands.sim.episode import held_objects
-from simplehands.sim.snapshot import bin_session, bin_snapshot
 from simplehands.sim.settle import SettleCriteria
+from simplehands.sim.snapshot import bin_session, bin_snapshot
 
 PHASES = ("reach", "close", "withdraw")
 
