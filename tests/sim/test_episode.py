@@ -10,9 +10,10 @@ import pytest
 from simplehands.errors import ParameterError
 from simplehands.geometry import make_object, parse_object_counts
 from simplehands.hands import SimpleHandSpec
-from simplehands.sim import EpisodeSpec, SceneSpec, SettleCriteria, run_grasp
+from simplehands.sim import EpisodeSpec, SceneSpec, SettleCriteria, physics_for, run_grasp
 from simplehands.sim.episode import clear_caches
 from simplehands.sim.physics import compile_model
+from simplehands.sim.runner import Runner
 from simplehands.sim.scene import PALM_SCENE_HEIGHT
 
 #: A held sphere sits on the palm: its centre is r from the palm plane, within the
@@ -189,5 +190,41 @@ def test_the_episode_settings_stay_importable_where_they_were() -> None:
         if name in sim.__all__:
             assert getattr(sim, name) is getattr(episode, name)
     assert episode_spec.bin_episode(chunk_steps=40) == EpisodeSpec(
-        reach_depth=0.02, sweep_grasp_offset=0.02, chunk_steps=40
+        reach_depth=0.02,
+        sweep_grasp_offset=0.02,
+        chunk_steps=40,
+        reach_speed=0.4,
+        close_time=0.75,
+        lift_height=0.07,
+        lift_speed=0.4,
+        settle=SettleCriteria(hand_dwell=0.2),
     )
+
+
+def test_settle_criteria_come_from_a_dict_and_bad_ones_are_named() -> None:
+    """A table spec's ``episode`` is JSON: its ``settle`` arrives as a dict."""
+    ep = EpisodeSpec(settle={"timeout": 1.5, "hand_dwell": 0.3})
+    assert ep.settle == SettleCriteria(timeout=1.5, hand_dwell=0.3)
+    hash(ep)  # frozen and hashable: snapshots are cached by it
+    with pytest.raises(ParameterError, match="settle"):
+        EpisodeSpec(settle={"no_such_field": 1.0})
+    with pytest.raises(ParameterError, match="settle"):
+        EpisodeSpec(settle=2.0)  # type: ignore[arg-type]
+    with pytest.raises(ParameterError, match="close_time"):
+        EpisodeSpec(close_time=0.0)
+
+
+def test_close_time_sets_the_ramp_and_the_default_is_the_hands() -> None:
+    """The closing command reaches its final value ``close_time`` after the start
+    (within a chunk), whatever the hand's own ``close_time``."""
+    hand = SimpleHandSpec()
+    scene = SceneSpec(kind="table", objects=((make_object("sphere"), 1),))
+    for close_time in (None, 0.3):
+        ph = physics_for(hand, scene)
+        runner = Runner(ph)
+        assert ph.start_close(close_time) == (hand.close_time if close_time is None else 0.3)
+        ramp = hand.close_time if close_time is None else close_time
+        runner.run_for(ramp - 2 * runner.chunk_time)
+        assert not ph.close_done()
+        runner.run_for(2 * runner.chunk_time + 1e-6)
+        assert ph.close_done()

@@ -91,3 +91,25 @@ def test_batched_drop_tries_pick_the_same_spots_and_leave_the_rng_alike() -> Non
             placed.append((ref, br))
         assert a.random() == b.random()  # the generator ends in the same state
     assert layers > 0  # higher layers (many rejected tries) were exercised
+
+
+def test_the_penetration_test_on_efc_rows_decides_as_the_contact_distances() -> None:
+    """``Physics.penetrates`` reads the contact rows of ``efc_pos``; every chunk of a
+    drop, a press and a close decides as the contacts' own ``dist`` does, at several
+    tolerances (0 included: any contact at all in penetration)."""
+    hand, ep = bin_hand(), bin_episode()
+    ph = physics_for(hand, SCENE)
+    runner = Runner(ph)
+    d = ph._handles()[1]
+    checked = deep = 0
+    drop_objects(runner, rng=np.random.default_rng(5), settle_time=0.2)
+    reach(runner, ep, xy=(0.0, 0.0))
+    ph.start_close()
+    for _ in range(40):
+        runner.chunk()
+        for tol in (0.0, 1e-5, 1e-4, 1e-3):
+            want = bool(d.ncon) and bool(np.any(d.contact.dist < -tol))
+            assert ph.penetrates(tol) == want
+            checked += 1
+            deep += want
+    assert checked == 160 and deep > 0  # some contacts penetrate (soft contacts)
