@@ -122,9 +122,10 @@ def bin_episode(**overrides: Any) -> EpisodeSpec:
     # capture.md) a 20 mm reach depth lets the light wrist settle the palm onto the
     # parts; after a sweep the grasp goes 20 mm in from the sweep's end.
     # (measured, docs/guide/performance.md) the faster bin grasp of issue 14: reach
-    # and sweep at 0.4 m/s, a 0.75 s closing ramp, a 70 mm lift at 0.4 m/s (the palm
-    # clears the 60 mm wall), a still hand ends a settle after 0.2 s: 200 grasps a
-    # strategy held 0 / 1 / 2+ parts inside the 95 % intervals of the slower episode.
+    # and sweep at 0.4 m/s, a 0.75 s closing ramp, a 70 mm lift at 0.4 m/s (the held
+    # test needs 35 mm off the floor), a still hand ends a settle after 0.2 s (five
+    # chunks): 200 grasps a strategy held 0 / 1 / 2+ parts inside the 95 % intervals
+    # of the slower episode's.
     fast: dict[str, Any] = {
         "reach_speed": 0.4,
         "close_time": 0.75,

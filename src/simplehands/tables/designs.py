@@ -27,9 +27,14 @@ def design_settings(name: str) -> tuple[dict[str, Any], dict[str, Any], float | 
 
         base, tuned = EpisodeSpec(), bin_episode()
         episode = {
-            f.name: getattr(tuned, f.name)
+            # A nested spec (the settle criteria) as a dict: the spec is JSON.
+            f.name: _plain_value(getattr(tuned, f.name))
             for f in dataclasses.fields(EpisodeSpec)
             if getattr(tuned, f.name) != getattr(base, f.name)
         }
         return bin_hand().to_dict(), episode, BIN_FRICTION
     raise ParameterError("--design", name, f"one of {', '.join(DESIGNS)}")
+
+
+def _plain_value(value: Any) -> Any:
+    return dataclasses.asdict(value) if dataclasses.is_dataclass(value) else value
