@@ -15,6 +15,7 @@ with ``,`` (``base``: none). A pilot: outcome statistics need ``bench_bin_table.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import time
@@ -28,15 +29,13 @@ from simplehands.geometry import parse_object_counts
 from simplehands.hands.simple_hand import bin_hand
 from simplehands.sim import BIN_FRICTION, SceneSpec, bin_episode, close, reach, withdraw
 from simplehands.sim.episode import held_objects
-from simplehands.sim.settle import SettleCriteria
 from simplehands.sim.snapshot import bin_session, bin_snapshot
 
 PHASES = ("reach", "close", "withdraw")
 
 
 def parse_variant(text: str) -> dict[str, Any]:
-    """``"a=1,b=2"`` -> ``{"a": 1.0, "b": 2.0}`` (``base``: no override; ``timeout``
-    sets the settle timeout)."""
+    """``"a=1,b=2"`` -> ``{"a": 1.0, "b": 2.0}`` (``base``: no override)."""
     if text.strip() in ("", "base"):
         return {}
     out: dict[str, Any] = {}
@@ -47,9 +46,12 @@ def parse_variant(text: str) -> dict[str, Any]:
 
 
 def episode_of(overrides: dict[str, Any]) -> Any:
-    over = dict(overrides)
-    if "timeout" in over:
-        over["settle"] = SettleCriteria(timeout=over.pop("timeout"))
+    """``bin_episode()`` with the overrides; ``settle.NAME`` keys change its settle
+    criteria (the rest of them as ``bin_episode()`` has them)."""
+    over = {k: v for k, v in overrides.items() if not k.startswith("settle.")}
+    settle = {k[7:]: v for k, v in overrides.items() if k.startswith("settle.")}
+    if settle:
+        over["settle"] = dataclasses.replace(bin_episode().settle, **settle)
     return bin_episode(**over)
 
 

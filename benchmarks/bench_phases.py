@@ -41,7 +41,7 @@ def main(argv: list[str] | None = None) -> None:
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     hand, ep = bin_hand(), bin_episode(**json.loads(args.episode))
     scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:10"), friction=BIN_FRICTION)
-    speed, offset = ep.reach_speed, ep.sweep_grasp_offset
+    speed, offset = ep.effective_sweep_speed, ep.sweep_grasp_offset
     steps = {p: 0 for p in PHASES}
     cpu = {p: 0.0 for p in PHASES}
     for seed in range(args.grasps):

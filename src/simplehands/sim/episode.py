@@ -147,7 +147,9 @@ def run_grasp(
             if ep.shake:
                 shake_bin(runner)
             if ep.sweep:
-                sweep_bin(runner, speed=ep.reach_speed, grasp_offset=ep.sweep_grasp_offset)
+                sweep_bin(
+                    runner, speed=ep.effective_sweep_speed, grasp_offset=ep.sweep_grasp_offset
+                )
         if physics.layout.palm_down:
             here = physics.wrist_position()
             xy = ep.grasp_xy if ep.grasp_xy is not None else (float(here[0]), float(here[1]))

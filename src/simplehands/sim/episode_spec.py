@@ -57,6 +57,8 @@ class EpisodeSpec:
     sweep_grasp_offset : float, m
         After a sweep, how far from the sweep's end toward the bin centre (+x) the
         grasp of :func:`run_grasp` goes when ``grasp_xy`` is ``None``.
+    sweep_speed : float, m/s, optional
+        Speed of the sweep's moves; ``None``: ``reach_speed``.
     close_time : float, s, optional
         Duration of the closing actuators' ramp; ``None`` takes the hand's
         ``close_time``.
@@ -76,6 +78,7 @@ class EpisodeSpec:
     grasp_xy: tuple[float, float] | None = None
     grasp_yaw: float = 0.0
     sweep_grasp_offset: float = 0.0  # (paper) Fig. 3: the grasp follows the sweep
+    sweep_speed: float | None = None
     close_time: float | None = None
 
     def __post_init__(self) -> None:
@@ -102,12 +105,18 @@ class EpisodeSpec:
             if len(xy) != 2 or not all(math.isfinite(v) for v in xy):
                 raise ParameterError("grasp_xy", self.grasp_xy, "two finite numbers (m)")
             object.__setattr__(self, "grasp_xy", xy)
-        if self.close_time is not None:
-            object.__setattr__(self, "close_time", check_positive("close_time", self.close_time))
+        for name in ("sweep_speed", "close_time"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, check_positive(name, getattr(self, name)))
         object.__setattr__(self, "grasp_yaw", check_finite("grasp_yaw", self.grasp_yaw))
         object.__setattr__(
             self, "sweep_grasp_offset", check_finite("sweep_grasp_offset", self.sweep_grasp_offset)
         )
+
+    @property
+    def effective_sweep_speed(self) -> float:
+        """The sweep's speed (m/s): ``sweep_speed``, else ``reach_speed``."""
+        return self.reach_speed if self.sweep_speed is None else self.sweep_speed
 
 
 def bin_episode(**overrides: Any) -> EpisodeSpec:

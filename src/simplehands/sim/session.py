@@ -205,7 +205,9 @@ class BinSession:
             if shake:
                 shake_bin(self.runner)
             if sweep:
-                sweep_bin(self.runner, speed=ep.reach_speed, grasp_offset=ep.sweep_grasp_offset)
+                sweep_bin(
+                    self.runner, speed=ep.effective_sweep_speed, grasp_offset=ep.sweep_grasp_offset
+                )
         except Diverged as exc:
             self.broken = True
             return False, str(exc)
@@ -273,7 +275,9 @@ class BinSession:
             if shake:
                 shake_bin(runner)
             if sweep:
-                sweep_bin(runner, speed=ep.reach_speed, grasp_offset=ep.sweep_grasp_offset)
+                sweep_bin(
+                    runner, speed=ep.effective_sweep_speed, grasp_offset=ep.sweep_grasp_offset
+                )
             while True:
                 reach(runner, ep, xy=at)
                 settled = close(runner, ep)
