@@ -194,6 +194,7 @@ def test_the_episode_settings_stay_importable_where_they_were() -> None:
         sweep_grasp_offset=0.02,
         chunk_steps=40,
         reach_speed=0.4,
+        sweep_speed=0.2,
         close_time=0.75,
         lift_height=0.07,
         lift_speed=0.4,
