@@ -131,10 +131,10 @@ def bin_episode(**overrides: Any) -> EpisodeSpec:
     # capture.md) a 20 mm reach depth lets the light wrist settle the palm onto the
     # parts; after a sweep the grasp goes 20 mm in from the sweep's end.
     # (measured, docs/guide/performance.md) the faster bin grasp of issue 14: reach
-    # at 0.4 m/s (the sweep stays at 0.2 m/s), a 0.75 s closing ramp, a 70 mm lift at 0.4 m/s (the held
-    # test needs 35 mm off the floor), a still hand ends a settle after 0.2 s (five
-    # chunks): 200 grasps a strategy held 0 / 1 / 2+ parts inside the 95 % intervals
-    # of the slower episode's.
+    # at 0.4 m/s (the sweep stays at 0.2 m/s), a 0.75 s closing ramp, a 70 mm lift
+    # at 0.4 m/s (the held test needs 35 mm off the floor), a still hand ends a
+    # settle after 0.2 s (five chunks): 200 grasps a strategy held 0 / 1 / 2+ parts
+    # inside the 95 % intervals of the slower episode's.
     fast: dict[str, Any] = {
         "reach_speed": 0.4,
         "sweep_speed": 0.2,  # a faster sweep changed the heaps (more single captures)

@@ -37,4 +37,6 @@ def design_settings(name: str) -> tuple[dict[str, Any], dict[str, Any], float | 
 
 
 def _plain_value(value: Any) -> Any:
-    return dataclasses.asdict(value) if dataclasses.is_dataclass(value) else value
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return dataclasses.asdict(value)
+    return value
