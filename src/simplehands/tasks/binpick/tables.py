@@ -42,8 +42,9 @@ TABLE_PREPARATIONS: dict[str, tuple[str, ...]] = {
 #: (settled-bin snapshots, ``TableSpec.grasps_per_bin``). 1, a fresh bin a grasp: with
 #: 10 (1.6x more shake+sweep grasps per CPU-second, outcome statistics unchanged) the
 #: default 300-grasp table holds only 30 bins, and `make demo`'s shake+sweep success
-#: fell from 48.6 % to 8.8 % per attempt (seed 1, 20 trials; docs/guide/performance.md):
-#: a localizer learns from distinct bins, not from grasps of the same few.
+#: fell from 48.6 % to 8.8 % per attempt (seed 1, 20 trials; docs/guide/performance.md);
+#: even 3 a bin lowered a 600-row table's accept precision at threshold 0.45 from 85 %
+#: to 73 %: a localizer learns from distinct bins, not from grasps of the same few.
 GRASPS_PER_BIN = 1
 
 
