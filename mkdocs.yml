@@ -88,5 +88,7 @@ nav:
       - bench_mesh: results/bench_mesh.md
       - bench_settle_timeouts: results/bench_settle_timeouts.md
       - bench_solver: results/bench_solver.md
+      - bench_grasp_variants: results/bench_grasp_variants.md
+      - bench_drop_rest: results/bench_drop_rest.md
       - generality: results/generality.md
       - Benchmarks (pasted): results/benchmarks.md
