@@ -57,6 +57,11 @@ class EpisodeSpec:
     sweep_grasp_offset : float, m
         After a sweep, how far from the sweep's end toward the bin centre (+x) the
         grasp of :func:`run_grasp` goes when ``grasp_xy`` is ``None``.
+    sweep_speed : float, m/s, optional
+        Speed of the sweep's moves; ``None``: ``reach_speed``.
+    close_time : float, s, optional
+        Duration of the closing actuators' ramp; ``None`` takes the hand's
+        ``close_time``.
     """
 
     reach_speed: float = 0.2  # (real) a careful approach
@@ -73,8 +78,19 @@ class EpisodeSpec:
     grasp_xy: tuple[float, float] | None = None
     grasp_yaw: float = 0.0
     sweep_grasp_offset: float = 0.0  # (paper) Fig. 3: the grasp follows the sweep
+    sweep_speed: float | None = None
+    close_time: float | None = None
 
     def __post_init__(self) -> None:
+        if isinstance(self.settle, dict):  # from a table spec's or a config's episode
+            try:
+                object.__setattr__(self, "settle", SettleCriteria(**self.settle))
+            except TypeError as exc:
+                raise ParameterError(
+                    "settle", self.settle, f"SettleCriteria fields ({exc})"
+                ) from None
+        if not isinstance(self.settle, SettleCriteria):
+            raise ParameterError("settle", self.settle, "a SettleCriteria or a dict of its fields")
         for name in ("reach_speed", "lift_height", "lift_speed", "penetration_tol"):
             object.__setattr__(self, name, check_positive(name, getattr(self, name)))
         for name in ("press", "bin_settle_time"):
@@ -89,10 +105,18 @@ class EpisodeSpec:
             if len(xy) != 2 or not all(math.isfinite(v) for v in xy):
                 raise ParameterError("grasp_xy", self.grasp_xy, "two finite numbers (m)")
             object.__setattr__(self, "grasp_xy", xy)
+        for name in ("sweep_speed", "close_time"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, check_positive(name, getattr(self, name)))
         object.__setattr__(self, "grasp_yaw", check_finite("grasp_yaw", self.grasp_yaw))
         object.__setattr__(
             self, "sweep_grasp_offset", check_finite("sweep_grasp_offset", self.sweep_grasp_offset)
         )
+
+    @property
+    def effective_sweep_speed(self) -> float:
+        """The sweep's speed (m/s): ``sweep_speed``, else ``reach_speed``."""
+        return self.reach_speed if self.sweep_speed is None else self.sweep_speed
 
 
 def bin_episode(**overrides: Any) -> EpisodeSpec:
@@ -106,4 +130,17 @@ def bin_episode(**overrides: Any) -> EpisodeSpec:
     # (tuned, with the hand of bin_hand() in one random search, docs/derivations/
     # capture.md) a 20 mm reach depth lets the light wrist settle the palm onto the
     # parts; after a sweep the grasp goes 20 mm in from the sweep's end.
-    return EpisodeSpec(**{"reach_depth": 0.02, "sweep_grasp_offset": 0.02, **overrides})
+    # (measured, docs/guide/performance.md) the faster bin grasp of issue 14: reach
+    # at 0.4 m/s (the sweep stays at 0.2 m/s), a 0.75 s closing ramp, a 70 mm lift
+    # at 0.4 m/s (the held test needs 35 mm off the floor), a still hand ends a
+    # settle after 0.2 s (five chunks): 200 grasps a strategy held 0 / 1 / 2+ parts
+    # inside the 95 % intervals of the slower episode's.
+    fast: dict[str, Any] = {
+        "reach_speed": 0.4,
+        "sweep_speed": 0.2,  # a faster sweep changed the heaps (more single captures)
+        "close_time": 0.75,
+        "lift_height": 0.07,
+        "lift_speed": 0.4,
+        "settle": SettleCriteria(hand_dwell=0.2),
+    }
+    return EpisodeSpec(**{"reach_depth": 0.02, "sweep_grasp_offset": 0.02, **fast, **overrides})
