@@ -22,6 +22,7 @@ steps (``hands.mjcf.contact_solref``), so halving the step also hardens the cont
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
@@ -61,20 +62,28 @@ DEFAULTS = {
     "solref": None,
     "solimp": hand_mjcf_mod.HAND_SOLIMP,
     "option": scene_mod.SOLVER_OPTIONS,
+    "flag": scene_mod.BIN_FLAGS,
 }
 _SOLREF_FN = hand_mjcf_mod.contact_solref
 
 
 class DepthRecorder:
-    """Deepest penetration per (phase, pair class) over every chunk it sees."""
+    """Deepest penetration per (phase, pair class) over every chunk it sees.
+
+    A chunk whose deepest contact of a class after the drop is past the class's bound
+    is checked against the geometry itself (:func:`exact_depth`), so a convex-convex
+    depth estimate is not mistaken for sinking, nor sinking for an estimate.
+    """
 
     def __init__(self) -> None:
         self.phase = "drop"
         self.max = {(ph, p): 0.0 for ph in PHASES for p in PAIRS}
         self.samples: dict[tuple[str, str], list[float]] = {k: [] for k in self.max}
+        self.events: list[dict[str, Any]] = []
+        self.seed = -1
 
     def __call__(self, physics: Physics) -> None:
-        _m, d = physics._handles()
+        m, d = physics._handles()
         n = physics.n_objects
         if d.ncon == 0:
             return
@@ -87,10 +96,107 @@ class DepthRecorder:
         part_bin = (obj[:, 0] & (kind[:, 1] == 2)) | (obj[:, 1] & (kind[:, 0] == 2))
         for name, mask in zip(PAIRS, (hand_part, part_part, part_bin), strict=True):
             if mask.any():
-                worst = max(float(depth[mask].max()), 0.0)
+                i = int(np.flatnonzero(mask)[np.argmax(depth[mask])])
+                worst = max(float(depth[i]), 0.0)
                 key = (self.phase, name)
                 self.max[key] = max(self.max[key], worst)
                 self.samples[key].append(worst)
+                if self.phase != "drop" and worst > BOUNDS[name] and len(self.events) < 500:
+                    self.events.append(self._event(m, d, name, int(geom[i, 0]), int(geom[i, 1])))
+                    self.events[-1]["contact_mm"] = round(1e3 * worst, 3)
+
+    def _event(self, m: Any, d: Any, pair: str, g1: int, g2: int) -> dict[str, Any]:
+        import mujoco
+
+        fromto = np.zeros(6)
+        gd = mujoco.mj_geomDistance(m, d, g1, g2, 0.05, fromto)
+        return {
+            "seed": self.seed,
+            "phase": self.phase,
+            "pair": pair,
+            "types": [_TYPES.get(int(m.geom_type[g]), "?") for g in (g1, g2)],
+            "geom_distance_mm": round(-1e3 * gd, 3),
+            "sampled_mm": round(1e3 * exact_depth(m, d, g1, g2), 3),
+        }
+
+
+_TYPES = {0: "plane", 2: "sphere", 3: "capsule", 5: "cylinder", 6: "box"}
+
+
+def _sdf(kind: str, size: Any, p: Any) -> Any:
+    """Signed distance of points ``p`` (n, 3), in a geom's frame, to that geom (m)."""
+    r = size[0]
+    if kind == "sphere":
+        return np.linalg.norm(p, axis=1) - r
+    if kind == "capsule":
+        q = p.copy()
+        q[:, 2] -= np.clip(q[:, 2], -size[1], size[1])
+        return np.linalg.norm(q, axis=1) - r
+    if kind == "cylinder":
+        dd = np.stack([np.hypot(p[:, 0], p[:, 1]) - r, np.abs(p[:, 2]) - size[1]], axis=1)
+        return np.minimum(dd.max(axis=1), 0.0) + np.linalg.norm(np.maximum(dd, 0.0), axis=1)
+    if kind == "box":
+        qq = np.abs(p) - np.asarray(size[:3])
+        return np.minimum(qq.max(axis=1), 0.0) + np.linalg.norm(np.maximum(qq, 0.0), axis=1)
+    if kind == "plane":
+        return p[:, 2]
+    raise ValueError(kind)
+
+
+def _surface(kind: str, size: Any, n: int = 48) -> Any:
+    """Points (k, 3) on a geom's surface in its frame, rims included (about 1 mm apart
+    on a 5 mm part)."""
+    t = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+    ring = np.stack([np.cos(t), np.sin(t), np.zeros(n)], axis=1)
+    r = size[0]
+    if kind == "sphere":
+        u = np.linspace(-1, 1, n)[:, None, None]
+        pts = np.sqrt(1 - u**2) * ring[None] + u * np.array([0, 0, 1.0])
+        return r * pts.reshape(-1, 3)
+    if kind in ("cylinder", "capsule"):
+        h = size[1]
+        zs = np.linspace(-h, h, max(2, int(2 * h / (0.5 * r * 2 * np.pi / n)) + 1))
+        side = (r * ring[None] + zs[:, None, None] * np.array([0, 0, 1.0])).reshape(-1, 3)
+        if kind == "capsule":
+            caps = _surface("sphere", size, n)
+            caps[:, 2] += np.where(caps[:, 2] >= 0, h, -h)
+            return np.concatenate([side, caps])
+        rad = np.linspace(0.0, r, n // 4)[:, None, None]
+        disk = (rad * ring[None]).reshape(-1, 3)
+        lid = np.array([0.0, 0.0, h])
+        return np.concatenate([side, disk + lid, disk - lid])
+    if kind == "box":
+        g = np.linspace(-1, 1, n // 2)
+        a, b = np.meshgrid(g, g)
+        a, b = a.ravel(), b.ravel()
+        faces = []
+        for ax in range(3):
+            for sgn in (-1.0, 1.0):
+                f = np.empty((a.size, 3))
+                f[:, ax] = sgn
+                f[:, (ax + 1) % 3], f[:, (ax + 2) % 3] = a, b
+                faces.append(f)
+        return np.concatenate(faces) * np.asarray(size[:3])
+    raise ValueError(kind)
+
+
+def exact_depth(m: Any, d: Any, g1: int, g2: int) -> float:
+    """How deep one geom's surface is inside the other, from the shapes themselves (m).
+
+    The deepest surface point of either geom inside the other (by the other's exact
+    signed distance function): a lower bound on the depth of the overlap that equals
+    it for the line and face contacts of parts, independent of MuJoCo's collision code.
+    """
+    worst = 0.0
+    for a, b in ((g1, g2), (g2, g1)):
+        ka, kb = _TYPES.get(int(m.geom_type[a])), _TYPES.get(int(m.geom_type[b]))
+        if ka in (None, "plane") or kb is None:
+            continue
+        pts = _surface(ka, m.geom_size[a])
+        world = pts @ d.geom_xmat[a].reshape(3, 3).T + d.geom_xpos[a]
+        local = (world - d.geom_xpos[b]) @ d.geom_xmat[b].reshape(3, 3)
+        worst = max(worst, float(-_sdf(kb, m.geom_size[b], local).min()))
+    return worst
 
 
 #: The recorder the wrapped phase functions tell their phase (the latest ``_phased``).
@@ -114,6 +220,8 @@ def _phased(rec: DepthRecorder) -> None:
         inner._orig = fn  # type: ignore[attr-defined]
         setattr(episode_mod, name, inner)
 
+    if not getattr(episode_mod.shake_bin, "_phased", False):
+        episode_mod.shake_bin = _shake
     for name, phase in (
         ("drop_objects", "drop"),
         ("shake_bin", "shake"),
@@ -139,6 +247,45 @@ def set_contacts(solref: str | None, solimp: str | None) -> None:
     clear_caches()
 
 
+_HAND_MJCF = scene_mod.hand_mjcf
+
+
+def set_xy_force(force: str | None) -> None:
+    """Replace the wrist x/y servos' force limit (50 N in hands/mjcf.py) in this process."""
+    if force is None:
+        scene_mod.hand_mjcf = _HAND_MJCF  # type: ignore[attr-defined]
+        return
+
+    def patched(*a: Any, **k: Any) -> Any:
+        hm = _HAND_MJCF(*a, **k)
+        acts = hm.actuators.replace('forcerange="-50 50"', f'forcerange="-{force} {force}"')
+        return dataclasses.replace(hm, actuators=acts)
+
+    scene_mod.hand_mjcf = patched  # type: ignore[attr-defined]
+
+
+_SHAKE = getattr(episode_mod.shake_bin, "_orig", episode_mod.shake_bin)
+_SHAKE_MOVE: list[float | None] = [None]
+
+
+def set_shake_move(period: str | None) -> None:
+    """Move the shaken bin every ``period`` s (the runner's chunk shortened during the
+    shake only) instead of once per control chunk; ``None`` restores it."""
+    _SHAKE_MOVE[0] = None if period is None else float(period)
+
+
+def _shake(runner: Any, **kw: Any) -> None:
+    if _SHAKE_MOVE[0] is None:
+        _SHAKE(runner, **kw)
+        return
+    saved = runner.chunk_steps
+    runner.chunk_steps = max(1, round(_SHAKE_MOVE[0] / runner.physics.timestep))
+    try:
+        _SHAKE(runner, **kw)
+    finally:
+        runner.chunk_steps = saved
+
+
 def grasps(
     hand_name: str, seeds: range, timestep: float, rec: DepthRecorder | None
 ) -> list[dict[str, Any]]:
@@ -155,6 +302,8 @@ def grasps(
     ep = bin_episode(shake=True, sweep=True, chunk_steps=chunk, **settings)
     rows = []
     for s in seeds:
+        if rec is not None:
+            rec.seed = s
         out = run_grasp(hand, scene, rng=np.random.default_rng([s, 12]), episode=ep, recorder=rec)
         rows.append(
             {"seed": s, "held": int(out.held.sum()), "status": out.status, "steps": out.steps}
@@ -203,10 +352,14 @@ PASS_THROUGH = 0.02
 
 
 def parse_candidate(text: str) -> tuple[str, dict[str, str]]:
-    """``NAME:dt=0.002;solref=0.004 1;solimp=...;option=...`` as (name, fields)."""
+    """``NAME:dt=0.002;solref=0.004 1;solimp=...;option=...;flag=...`` as (name, fields)
+    (``flag``: attributes of the bin's ``<option><flag/>``, e.g. ``speculative="enable"``;
+    ``xyforce``: the force limit of the wrist's x and y servos, N, shipped 50;
+    ``shakemove``: how often the shaken bin is moved along its circle, s, shipped
+    once per 40 ms control chunk)."""
     name, _, rest = text.partition(":")
     fields = dict(kv.split("=", 1) for kv in rest.split(";") if kv)
-    unknown = set(fields) - {"dt", "solref", "solimp", "option"}
+    unknown = set(fields) - {"dt", "solref", "solimp", "option", "flag", "xyforce", "shakemove"}
     if unknown:
         raise SystemExit(f"candidate {name}: unknown keys {sorted(unknown)}")
     return name, fields
@@ -230,6 +383,22 @@ def after_drop(rec: DepthRecorder) -> dict[str, Any]:
     return out
 
 
+def _events_summary(events: list[dict[str, Any]]) -> dict[str, Any]:
+    """Per pair class: chunks past the bound by MuJoCo's contact depth, how many the
+    geometry confirms (sampled depth past the bound), and the deepest of each."""
+    out = {}
+    for pair in PAIRS:
+        ev = [e for e in events if e["pair"] == pair]
+        real = [e for e in ev if e["sampled_mm"] > 1e3 * BOUNDS[pair]]
+        out[pair] = {
+            "over_bound": len(ev),
+            "confirmed": len(real),
+            "max_contact_mm": max((e["contact_mm"] for e in ev), default=0.0),
+            "max_sampled_mm": max((e["sampled_mm"] for e in ev), default=0.0),
+        }
+    return out
+
+
 def compare(hand: str, seeds: range, candidates: list[str]) -> dict[str, Any]:
     """Depth and cost of each candidate on the same seeds, in this one process."""
     rows_out: dict[str, Any] = {}
@@ -237,6 +406,10 @@ def compare(hand: str, seeds: range, candidates: list[str]) -> dict[str, Any]:
         name, f = parse_candidate(text)
         set_contacts(f.get("solref"), f.get("solimp", DEFAULTS["solimp"]))
         scene_mod.SOLVER_OPTIONS = f.get("option", DEFAULTS["option"])
+        scene_mod.BIN_FLAGS = f.get("flag", DEFAULTS["flag"])
+        set_xy_force(f.get("xyforce"))
+        set_shake_move(f.get("shakemove"))
+        clear_caches()
         rec = DepthRecorder()
         _phased(rec)
         t0 = time.process_time()
@@ -251,14 +424,20 @@ def compare(hand: str, seeds: range, candidates: list[str]) -> dict[str, Any]:
             "statuses": {s: sum(r["status"] == s for r in rows) for s in ("ok", "timeout")},
             "steps_per_grasp": float(np.mean([r["steps"] for r in rows])),
             "cpu_s_per_grasp": round(cpu / len(rows), 3),
+            "deep_events": _events_summary(rec.events),
+            "events": rec.events,
         }
-        print(name, json.dumps(rows_out[name]["after_drop"]), f"{cpu:.0f} cpu-s", file=sys.stderr)
+        print(name, json.dumps(rows_out[name]["after_drop"]), file=sys.stderr)
+        print(name, json.dumps(rows_out[name]["deep_events"]), f"{cpu:.0f} cpu-s", file=sys.stderr)
     first = next(iter(rows_out.values()))
     for r in rows_out.values():
         r["cpu_ratio"] = round(r["cpu_s_per_grasp"] / first["cpu_s_per_grasp"], 2)
         r["steps_ratio"] = round(r["steps_per_grasp"] / first["steps_per_grasp"], 2)
     set_contacts(None, DEFAULTS["solimp"])
     scene_mod.SOLVER_OPTIONS = DEFAULTS["option"]
+    scene_mod.BIN_FLAGS = DEFAULTS["flag"]
+    set_xy_force(None)
+    set_shake_move(None)
     return rows_out
 
 
