@@ -55,7 +55,7 @@ def measure(name: str, hand: SimpleHandSpec, scene: SceneSpec, repeats: int) -> 
         plain.append(time.perf_counter() - t0)
         assert again.same_physics(out)
         steps.append(out.steps)
-        replays.append(replay_time(hand, scene, trace, ep.chunk_steps))
+        replays.append(replay_time(hand, scene, trace, ep.steps_per_chunk(scene.timestep)))
     ratio = statistics.median(p / r for p, r in zip(plain, replays, strict=True))
     # The least-disturbed runs: on a shared machine the minima are the steadiest.
     best_ratio = min(plain) / min(replays)

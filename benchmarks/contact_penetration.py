@@ -120,7 +120,7 @@ class DepthRecorder:
         }
 
 
-_TYPES = {0: "plane", 2: "sphere", 3: "capsule", 5: "cylinder", 6: "box"}
+_TYPES = {0: "plane", 2: "sphere", 3: "capsule", 5: "cylinder", 6: "box", 7: "mesh"}
 
 
 def _sdf(kind: str, size: Any, p: Any) -> Any:
@@ -180,6 +180,32 @@ def _surface(kind: str, size: Any, n: int = 48) -> Any:
     raise ValueError(kind)
 
 
+def _mesh_vertices(m: Any, g: int) -> Any:
+    """Vertices (k, 3) of a mesh geom in the geom's frame."""
+    mid = int(m.geom_dataid[g])
+    start, n = int(m.mesh_vertadr[mid]), int(m.mesh_vertnum[mid])
+    return np.asarray(m.mesh_vert[start : start + n], dtype=np.float64)
+
+
+def _mesh_surface_and_sdf(m: Any, g: int) -> tuple[Any, Any]:
+    """Surface points of a (convex) mesh geom and its signed distance function: the
+    largest face-plane distance, exact inside the hull (where a depth is read)."""
+    from scipy.spatial import ConvexHull
+
+    hull = ConvexHull(_mesh_vertices(m, g))
+    tri = hull.points[hull.simplices]  # (f, 3, 3)
+    w = np.stack(np.meshgrid(np.linspace(0, 1, 9), np.linspace(0, 1, 9)), -1).reshape(-1, 2)
+    w = w[w.sum(axis=1) <= 1.0]
+    bary = np.column_stack([1.0 - w.sum(axis=1), w])  # (k, 3)
+    pts = np.einsum("kj,fjd->fkd", bary, tri).reshape(-1, 3)
+    eq = hull.equations
+
+    def sdf(p: Any) -> Any:
+        return (p @ eq[:, :3].T + eq[:, 3]).max(axis=1)
+
+    return pts, sdf
+
+
 def exact_depth(m: Any, d: Any, g1: int, g2: int) -> float:
     """How deep one geom's surface is inside the other, from the shapes themselves (m).
 
@@ -192,10 +218,14 @@ def exact_depth(m: Any, d: Any, g1: int, g2: int) -> float:
         ka, kb = _TYPES.get(int(m.geom_type[a])), _TYPES.get(int(m.geom_type[b]))
         if ka in (None, "plane") or kb is None:
             continue
-        pts = _surface(ka, m.geom_size[a])
+        pts = _mesh_surface_and_sdf(m, a)[0] if ka == "mesh" else _surface(ka, m.geom_size[a])
         world = pts @ d.geom_xmat[a].reshape(3, 3).T + d.geom_xpos[a]
         local = (world - d.geom_xpos[b]) @ d.geom_xmat[b].reshape(3, 3)
-        worst = max(worst, float(-_sdf(kb, m.geom_size[b], local).min()))
+        if kb == "mesh":
+            sd = _mesh_surface_and_sdf(m, b)[1](local)
+        else:
+            sd = _sdf(kb, m.geom_size[b], local)
+        worst = max(worst, float(-sd.min()))
     return worst
 
 
@@ -222,6 +252,8 @@ def _phased(rec: DepthRecorder) -> None:
 
     if not getattr(episode_mod.shake_bin, "_phased", False):
         episode_mod.shake_bin = _shake
+    if not getattr(episode_mod.sweep_bin, "_phased", False):
+        episode_mod.sweep_bin = _sweep
     for name, phase in (
         ("drop_objects", "drop"),
         ("shake_bin", "shake"),
@@ -269,21 +301,34 @@ _SHAKE_MOVE: list[float | None] = [None]
 
 
 def set_shake_move(period: str | None) -> None:
-    """Move the shaken bin every ``period`` s (the runner's chunk shortened during the
-    shake only) instead of once per control chunk; ``None`` restores it."""
+    """Move the shaken bin every ``period`` s (``prep.shake_bin``'s ``move_period``;
+    0.04 is once per control chunk, as before); ``None``: the shipped period."""
     _SHAKE_MOVE[0] = None if period is None else float(period)
 
 
 def _shake(runner: Any, **kw: Any) -> None:
-    if _SHAKE_MOVE[0] is None:
-        _SHAKE(runner, **kw)
-        return
-    saved = runner.chunk_steps
-    runner.chunk_steps = max(1, round(_SHAKE_MOVE[0] / runner.physics.timestep))
-    try:
-        _SHAKE(runner, **kw)
-    finally:
-        runner.chunk_steps = saved
+    if _SHAKE_MOVE[0] is not None:
+        kw["move_period"] = _SHAKE_MOVE[0]
+    _SHAKE(runner, **kw)
+
+
+_FACETS = scene_mod.BIN_CYLINDER_FACETS
+
+
+def set_cyl_mesh(n: str | None) -> None:
+    """Cylinder parts in the bin as an ``n``-gon prism (0: MuJoCo cylinders;
+    ``scene.BIN_CYLINDER_FACETS``); ``None`` restores the shipped count."""
+    scene_mod.BIN_CYLINDER_FACETS = _FACETS if n is None else int(n)  # type: ignore[misc]
+
+
+_SWEEP = getattr(episode_mod.sweep_bin, "_orig", episode_mod.sweep_bin)
+_SWEEP_SPEED: list[float | None] = [None]
+
+
+def _sweep(runner: Any, **kw: Any) -> None:
+    if _SWEEP_SPEED[0] is not None:
+        kw["speed"] = _SWEEP_SPEED[0]
+    _SWEEP(runner, **kw)
 
 
 def grasps(
@@ -297,9 +342,8 @@ def grasps(
         friction=BIN_FRICTION,
         timestep=timestep,
     )
-    # Keep the control period in seconds when the step changes.
-    chunk = max(1, round(20 * 0.002 / timestep))
-    ep = bin_episode(shake=True, sweep=True, chunk_steps=chunk, **settings)
+    # The control period stays 40 ms at every step (EpisodeSpec.steps_per_chunk).
+    ep = bin_episode(shake=True, sweep=True, **settings)
     rows = []
     for s in seeds:
         if rec is not None:
@@ -352,14 +396,27 @@ PASS_THROUGH = 0.02
 
 
 def parse_candidate(text: str) -> tuple[str, dict[str, str]]:
-    """``NAME:dt=0.002;solref=0.004 1;solimp=...;option=...;flag=...`` as (name, fields)
+    """``NAME:dt=0.002;solref=0.004 1;solimp=...;option=...;flag=...`` as (name, fields);
+    a key left out is the shipped setting (``dt``: ``scene.BIN_TIMESTEP``)
     (``flag``: attributes of the bin's ``<option><flag/>``, e.g. ``speculative="enable"``;
     ``xyforce``: the force limit of the wrist's x and y servos, N, shipped 50;
     ``shakemove``: how often the shaken bin is moved along its circle, s, shipped
-    once per 40 ms control chunk)."""
+    ``prep.SHAKE_MOVE_PERIOD``, 0.04 the old once per control chunk; ``cylmesh``: cylinder parts collide as an N-gon prism
+    (0: as MuJoCo cylinders; shipped ``scene.BIN_CYLINDER_FACETS``); ``sweepspeed``:
+    the sweep's speed, m/s, shipped the reach speed 0.2)."""
     name, _, rest = text.partition(":")
     fields = dict(kv.split("=", 1) for kv in rest.split(";") if kv)
-    unknown = set(fields) - {"dt", "solref", "solimp", "option", "flag", "xyforce", "shakemove"}
+    unknown = set(fields) - {
+        "dt",
+        "solref",
+        "solimp",
+        "option",
+        "flag",
+        "xyforce",
+        "shakemove",
+        "cylmesh",
+        "sweepspeed",
+    }
     if unknown:
         raise SystemExit(f"candidate {name}: unknown keys {sorted(unknown)}")
     return name, fields
@@ -409,11 +466,13 @@ def compare(hand: str, seeds: range, candidates: list[str]) -> dict[str, Any]:
         scene_mod.BIN_FLAGS = f.get("flag", DEFAULTS["flag"])
         set_xy_force(f.get("xyforce"))
         set_shake_move(f.get("shakemove"))
+        set_cyl_mesh(f.get("cylmesh"))
+        _SWEEP_SPEED[0] = None if "sweepspeed" not in f else float(f["sweepspeed"])
         clear_caches()
         rec = DepthRecorder()
         _phased(rec)
         t0 = time.process_time()
-        rows = grasps(hand, seeds, float(f.get("dt", 0.002)), rec)
+        rows = grasps(hand, seeds, float(f.get("dt", scene_mod.BIN_TIMESTEP)), rec)
         cpu = time.process_time() - t0
         rows_out[name] = {
             "fields": f,
@@ -438,6 +497,8 @@ def compare(hand: str, seeds: range, candidates: list[str]) -> dict[str, Any]:
     scene_mod.BIN_FLAGS = DEFAULTS["flag"]
     set_xy_force(None)
     set_shake_move(None)
+    set_cyl_mesh(None)
+    _SWEEP_SPEED[0] = None
     return rows_out
 
 
@@ -455,7 +516,7 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--hand", choices=sorted(HANDS), default="bin")
         p.add_argument("--seeds", type=int, default=20)
         p.add_argument("--first-seed", type=int, default=0)
-        p.add_argument("--timestep", type=float, default=0.002)
+        p.add_argument("--timestep", type=float, default=scene_mod.BIN_TIMESTEP)
         p.add_argument("--solref", default=None)
         p.add_argument("--solimp", default=None)
         p.add_argument("--out", required=True)

@@ -81,3 +81,114 @@ def test_solver_options_are_the_models() -> None:
     assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     assert m.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
     assert m.opt.timestep == scene.timestep
+
+
+def test_bin_scenes_default_to_the_hard_contact_step() -> None:
+    """Bins run at ``BIN_TIMESTEP`` with contacts of two steps; table and palm keep
+    2 ms (the Section 2 agreement is measured there); an explicit step wins."""
+    from simplehands.sim.scene import BIN_TIMESTEP, TIMESTEP
+
+    bin_scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:2"))
+    assert bin_scene.timestep == BIN_TIMESTEP
+    assert SceneSpec(kind="palm", objects=((make_object("sphere"), 1),)).timestep == TIMESTEP
+    assert SceneSpec(kind="table", objects=((make_object("sphere"), 1),)).timestep == TIMESTEP
+    assert TIMESTEP == 0.002
+    explicit = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:2"), timestep=0.002)
+    assert explicit.timestep == 0.002
+    xml = scene_mjcf(SimpleHandSpec(), bin_scene).xml
+    assert f'timestep="{BIN_TIMESTEP!r}"' in xml
+    assert set(re.findall(r'solref="([^"]+)"', xml)) == {contact_solref(BIN_TIMESTEP)}
+
+
+def test_the_shipped_bin_contacts_are_the_ones_the_docs_state() -> None:
+    """docs/derivations/contacts.md states the shipped bin step, contact time constant,
+    cylinder prism and shake period in one sentence; it must match the code."""
+    from pathlib import Path
+
+    from simplehands.sim.prep import SHAKE_MOVE_PERIOD
+    from simplehands.sim.scene import BIN_CYLINDER_FACETS, BIN_TIMESTEP
+
+    doc = Path(__file__).parents[2] / "docs" / "derivations" / "contacts.md"
+    m = re.search(
+        r"Shipped: bin scenes step (\S+) ms, contact time constant (\S+) ms, cylinder "
+        r"parts collide as (\d+)-face prisms, the shaken bin moves every (\S+) ms",
+        " ".join(doc.read_text().split()),
+    )
+    assert m is not None
+    assert float(m[1]) * 1e-3 == pytest.approx(BIN_TIMESTEP)
+    assert float(m[2]) * 1e-3 == pytest.approx(float(contact_solref(BIN_TIMESTEP).split()[0]))
+    assert int(m[3]) == BIN_CYLINDER_FACETS
+    assert float(m[4]) * 1e-3 == pytest.approx(SHAKE_MOVE_PERIOD)
+
+
+def test_bin_cylinders_are_inscribed_prisms_and_table_cylinders_are_not() -> None:
+    from simplehands.sim.objects_mjcf import cylinder_prism
+    from simplehands.sim.scene import BIN_CYLINDER_FACETS
+
+    v = cylinder_prism(0.012, 0.03, BIN_CYLINDER_FACETS)
+    assert v.shape == (2 * BIN_CYLINDER_FACETS, 3)
+    np.testing.assert_allclose(np.hypot(v[:, 0], v[:, 1]), 0.012)
+    np.testing.assert_allclose(np.abs(v[:, 2]), 0.03)
+    cyl = ((make_object("cylinder"), 1),)
+    m_bin, _ = Physics(SimpleHandSpec(), SceneSpec(kind="bin", objects=cyl))._handles()
+    m_tab, _ = Physics(SimpleHandSpec(), SceneSpec(kind="table", objects=cyl))._handles()
+    obj_bin = m_bin.geom_bodyid == m_bin.body("obj_0").id
+    obj_tab = m_tab.geom_bodyid == m_tab.body("obj_0").id
+    assert set(m_bin.geom_type[obj_bin]) == {7}  # mjGEOM_MESH
+    assert set(m_tab.geom_type[obj_tab]) == {5}  # mjGEOM_CYLINDER
+
+
+@pytest.mark.parametrize(("dt", "steps"), [(0.002, 20), (0.001, 40), (0.0005, 80)])
+def test_the_control_period_is_40_ms_at_every_step(dt: float, steps: int) -> None:
+    from simplehands.sim.episode_spec import CONTROL_PERIOD
+
+    assert EpisodeSpec().steps_per_chunk(dt) == steps
+    assert steps * dt == pytest.approx(CONTROL_PERIOD)
+    assert EpisodeSpec(chunk_steps=7).steps_per_chunk(dt) == 7
+
+
+def _hand_part_depths(seeds: range) -> tuple[list[float], int]:
+    """Deepest finger/palm-part penetration of every chunk with such a contact, over
+    shake+sweep grasps of the ``paper-bin`` design in the shipped bin (m); and how
+    many control chunks the episodes ran at 40 ms."""
+    from simplehands.hands.registry import resolve_hand
+    from simplehands.sim import BIN_FRICTION, bin_episode
+
+    depths: list[float] = []
+    times: list[float] = []
+
+    def rec(ph: Physics) -> None:
+        _, d = ph._handles()
+        times.append(ph.time)
+        if d.ncon:
+            g = d.contact.geom[: d.ncon]
+            hand = ph._is_hand_geom[g]
+            obj = ph._geom_obj[g] < ph.n_objects
+            pick = (hand[:, 0] & obj[:, 1]) | (hand[:, 1] & obj[:, 0])
+            if pick.any():
+                depths.append(max(float(-d.contact.dist[: d.ncon][pick].min()), 0.0))
+
+    design = resolve_hand("paper-bin")
+    scene = SceneSpec(kind="bin", objects=parse_object_counts("cylinder:10"), friction=BIN_FRICTION)
+    ep = bin_episode(shake=True, sweep=True, **design.episode_overrides())
+    chunks = 0
+    for s in seeds:
+        times.clear()
+        run_grasp(design.hand, scene, rng=np.random.default_rng([s, 12]), episode=ep, recorder=rec)
+        chunks += int(np.sum(np.isclose(np.diff(times), 0.04)))
+    return depths, chunks
+
+
+@pytest.mark.integration
+def test_fingers_stay_out_of_the_parts_in_the_shipped_bin() -> None:
+    """Issue 12's bound, finger/palm-part <= 0.5 mm, at reduced scale: over 4
+    shake+sweep grasps of the ``paper-bin`` hand (seeds 0-3) the 99th percentile of
+    the per-chunk deepest hand-part penetration is within the bound and at most 1 %
+    of those chunks exceed it. At the old 2 ms step this hand had 13 % of its chunks
+    over the bound (p99 0.99 mm, 20 grasps, docs/derivations/contacts.md)."""
+    depths, chunks_40ms = _hand_part_depths(range(4))
+    assert len(depths) > 100  # the hand touched parts in many chunks
+    d = np.asarray(depths)
+    assert np.quantile(d, 0.99) <= 0.0005
+    assert np.mean(d > 0.0005) <= 0.01
+    assert chunks_40ms > 50  # the control period stayed 40 ms at the finer step

@@ -211,7 +211,7 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     # runs the grasp a campaign runs.
     # A finer step (--timestep, harder contacts: docs/derivations/contacts.md) keeps
     # the episode's 40 ms control period: the chunk is counted in steps.
-    chunk = max(1, round(EpisodeSpec().chunk_steps * 0.002 / scene.timestep))
+    chunk = EpisodeSpec().steps_per_chunk(scene.timestep)
     episode = EpisodeSpec(shake=shake, sweep=sweep, chunk_steps=chunk, **design.episode_overrides())
     recorder = None
     if kw.get("video") is not None or kw.get("frames_dir") is not None:

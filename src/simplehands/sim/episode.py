@@ -139,7 +139,9 @@ def run_grasp(
     ep = episode or _default_episode()
     t_wall = time.perf_counter()
     physics = physics_for(hand, scene)
-    runner = Runner(physics, ep.chunk_steps, ep.penetration_tol, recorder, trace)
+    runner = Runner(
+        physics, ep.steps_per_chunk(physics.timestep), ep.penetration_tol, recorder, trace
+    )
     status, detail = "ok", ""
     try:
         if scene.kind == "bin":

@@ -20,6 +20,10 @@ from simplehands.errors import (
 )
 from simplehands.sim.settle import SettleCriteria
 
+#: The controller's period (s), the same at every MuJoCo step: servo targets are
+#: speeds that MuJoCo integrates inside the chunk. (tuned)
+CONTROL_PERIOD = 0.04
+
 
 @dataclass(frozen=True, slots=True)
 class EpisodeSpec:
@@ -36,8 +40,10 @@ class EpisodeSpec:
         The withdraw.
     settle : SettleCriteria
         The quasi-static detector, used after the close and after the withdraw.
-    chunk_steps : int
-        MuJoCo steps between controller actions (10 x 2 ms).
+    chunk_steps : int, optional
+        MuJoCo steps between controller actions; ``None`` (the default) keeps the
+        control period ``CONTROL_PERIOD`` (40 ms) at whatever step the scene has
+        (:meth:`steps_per_chunk`).
     penetration_tol : float, m
         Interpenetration deeper than this is a divergence.
     bin_settle_time : float, s
@@ -64,7 +70,7 @@ class EpisodeSpec:
     lift_height: float = 0.1  # (real) clear of a 6 cm bin wall
     lift_speed: float = 0.2  # (real)
     settle: SettleCriteria = field(default_factory=SettleCriteria)
-    chunk_steps: int = 20  # (tuned) a 40 ms control period: ramps are integrated by MuJoCo
+    chunk_steps: int | None = None
     penetration_tol: float = 0.01  # (tuned) a dropped object dents the floor ~2 mm
     bin_settle_time: float = 1.0  # (tuned) a 10-object drop stops bouncing in < 1 s
     shake: bool = False
@@ -79,7 +85,9 @@ class EpisodeSpec:
             object.__setattr__(self, name, check_positive(name, getattr(self, name)))
         for name in ("press", "bin_settle_time"):
             object.__setattr__(self, name, check_nonnegative(name, getattr(self, name)))
-        object.__setattr__(self, "chunk_steps", check_int_range("chunk_steps", self.chunk_steps, 1))
+        if self.chunk_steps is not None:
+            steps = check_int_range("chunk_steps", self.chunk_steps, 1)
+            object.__setattr__(self, "chunk_steps", steps)
         if self.reach_depth is not None:
             object.__setattr__(
                 self, "reach_depth", check_nonnegative("reach_depth", self.reach_depth)
@@ -93,6 +101,13 @@ class EpisodeSpec:
         object.__setattr__(
             self, "sweep_grasp_offset", check_finite("sweep_grasp_offset", self.sweep_grasp_offset)
         )
+
+    def steps_per_chunk(self, timestep: float) -> int:
+        """MuJoCo steps per control chunk at ``timestep`` (s): ``chunk_steps`` if set,
+        else ``CONTROL_PERIOD`` in whole steps (20 at 2 ms, 40 at 1 ms)."""
+        if self.chunk_steps is not None:
+            return self.chunk_steps
+        return max(1, round(CONTROL_PERIOD / timestep))
 
 
 def bin_episode(**overrides: Any) -> EpisodeSpec:

@@ -43,6 +43,21 @@ def quat_to_matrix(quat: Any) -> NDArray[np.float64]:
     )
 
 
+def cylinder_prism(radius: float, half_length: float, facets: int) -> NDArray[np.float64]:
+    """Vertices (2 n, 3) of the ``facets``-gon prism inscribed in a cylinder (axis z).
+
+    MuJoCo gives two parallel cylinders lying side by side one contact point on their
+    line of contact, and in a swept heap such a pair rocked about it and sank 2-3 mm
+    into each other at a 1 ms step; as a prism (a convex mesh) the pair touches face
+    to face and multiccd gives it several points (docs/derivations/contacts.md).
+    """
+    t = np.linspace(0.0, 2.0 * np.pi, facets, endpoint=False)
+    ring = np.stack([radius * np.cos(t), radius * np.sin(t)], axis=1)
+    top = np.column_stack([ring, np.full(facets, half_length)])
+    bottom = np.column_stack([ring, np.full(facets, -half_length)])
+    return np.concatenate([top, bottom])
+
+
 def _shape_geom(shape: Any, name: str, mesh_name: str | None, contact: str, timestep: float) -> str:
     kind = shape.kind
     pos = _vec(shape.pos)
@@ -51,7 +66,7 @@ def _shape_geom(shape: Any, name: str, mesh_name: str | None, contact: str, time
         f'name="{name}" pos="{pos}" quat="{quat}" {contact} group="1" rgba="0.85 0.45 0.2 1" '
         f'solref="{contact_solref(timestep)}" solimp="{HAND_SOLIMP}"'
     )
-    if kind == "mesh":
+    if mesh_name is not None:
         return f'<geom type="mesh" mesh="{mesh_name}" {common} density="0"/>'
     if kind not in ("sphere", "cylinder", "box", "capsule"):
         raise ParameterError("shape.kind", kind, "sphere, cylinder, box, capsule or mesh")
@@ -66,6 +81,7 @@ def object_mjcf(
     quat: Any = (1.0, 0.0, 0.0, 0.0),
     friction: float = 0.0,
     timestep: float = 0.002,
+    cylinder_facets: int = 0,
 ) -> ObjectMJCF:
     """MJCF of one object as a free body.
 
@@ -85,6 +101,9 @@ def object_mjcf(
     timestep : float, s
         The scene's step: the contact time constant follows it
         (``hands.mjcf.contact_solref``).
+    cylinder_facets : int
+        0: cylinders collide as MuJoCo cylinders; n >= 3: as the n-gon prism inscribed
+        in them (:func:`cylinder_prism`; mass and inertia stay the cylinder's).
     """
     contact = (
         'condim="1" friction="0 0 0"'
@@ -95,9 +114,13 @@ def object_mjcf(
     assets = []
     for k, shape in enumerate(obj.shapes()):
         mesh_name = None
-        if shape.kind == "mesh":
+        if shape.kind == "mesh" or (shape.kind == "cylinder" and cylinder_facets >= 3):
             mesh_name = f"{body_name}_mesh{k}"
-            verts = np.asarray(shape.vertices, dtype=np.float64)
+            verts = (
+                np.asarray(shape.vertices, dtype=np.float64)
+                if shape.kind == "mesh"
+                else cylinder_prism(shape.size[0], shape.size[1], cylinder_facets)
+            )
             assets.append(f'<mesh name="{mesh_name}" vertex="{_vec(verts)}"/>')
         geoms.append(_shape_geom(shape, f"{body_name}_g{k}", mesh_name, contact, timestep))
     inertia = np.asarray(obj.inertia, dtype=np.float64)

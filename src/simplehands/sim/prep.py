@@ -22,6 +22,11 @@ from simplehands.sim.runner import Runner
 
 #: Gap kept between bounding spheres of dropped objects (m).
 DROP_GAP = 0.005
+#: How often the shaken bin is put on its circle (s). Moved once per 40 ms control
+#: chunk, the walls jumped 7.5 mm at a time into the parts and pressed them into each
+#: other by more than 1 mm (docs/derivations/contacts.md); a real shaker moves
+#: continuously. (tuned)
+SHAKE_MOVE_PERIOD = 0.002
 #: Where the palm waits while objects fall (m above the bin floor).
 PARK_HEIGHT = 1.0
 
@@ -121,18 +126,25 @@ def shake_bin(
     frequency: float = 3.0,
     duration: float = 1.0,
     settle_time: float = 0.5,
+    move_period: float = SHAKE_MOVE_PERIOD,
 ) -> None:
     """Move the bin in a horizontal circle (radius ``amplitude`` m, ``frequency`` Hz).
 
-    The bin is a mocap body moved once per control chunk; then it returns home and
-    the objects settle for ``settle_time``.
+    The bin is a mocap body, put on its circle every ``move_period`` s (the runner's
+    chunk shortened to it during the shake); then it returns home and the objects
+    settle for ``settle_time``.
     """
     ph = runner.physics
     t0 = ph.time
-    while ph.time - t0 < duration:
-        phase = 2.0 * math.pi * frequency * (ph.time - t0)
-        ph.set_bin_offset((amplitude * math.sin(phase), amplitude * (1.0 - math.cos(phase))))
-        runner.chunk()
+    chunk = runner.chunk_steps
+    runner.chunk_steps = max(1, round(move_period / ph.timestep))
+    try:
+        while ph.time - t0 < duration:
+            phase = 2.0 * math.pi * frequency * (ph.time - t0)
+            ph.set_bin_offset((amplitude * math.sin(phase), amplitude * (1.0 - math.cos(phase))))
+            runner.chunk()
+    finally:
+        runner.chunk_steps = chunk
     ph.set_bin_offset((0.0, 0.0))
     runner.run_for(settle_time)
     hover_over_pile(runner)

@@ -153,7 +153,12 @@ class BinSession:
             raise ParameterError("scene", self.scene.kind, "a bin scene")
         self.physics = Physics(self.hand, self.scene)
         ep = self.episode
-        self.runner = Runner(self.physics, ep.chunk_steps, ep.penetration_tol, self.recorder)
+        self.runner = Runner(
+            self.physics,
+            ep.steps_per_chunk(self.physics.timestep),
+            ep.penetration_tol,
+            self.recorder,
+        )
 
     # ------------------------------------------------------------------ set-up
     def fill(self, *, rng: np.random.Generator) -> bool:
