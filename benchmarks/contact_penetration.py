@@ -401,9 +401,10 @@ def parse_candidate(text: str) -> tuple[str, dict[str, str]]:
     (``flag``: attributes of the bin's ``<option><flag/>``, e.g. ``speculative="enable"``;
     ``xyforce``: the force limit of the wrist's x and y servos, N, shipped 50;
     ``shakemove``: how often the shaken bin is moved along its circle, s, shipped
-    ``prep.SHAKE_MOVE_PERIOD``, 0.04 the old once per control chunk; ``cylmesh``: cylinder parts collide as an N-gon prism
-    (0: as MuJoCo cylinders; shipped ``scene.BIN_CYLINDER_FACETS``); ``sweepspeed``:
-    the sweep's speed, m/s, shipped the reach speed 0.2)."""
+    ``prep.SHAKE_MOVE_PERIOD``, 0.04 the old once per control chunk; ``cylmesh``:
+    cylinder parts collide as an N-gon prism (0: as MuJoCo cylinders; shipped
+    ``scene.BIN_CYLINDER_FACETS``); ``sweepspeed``: the sweep's speed, m/s, shipped
+    the reach speed 0.2)."""
     name, _, rest = text.partition(":")
     fields = dict(kv.split("=", 1) for kv in rest.split(";") if kv)
     unknown = set(fields) - {
