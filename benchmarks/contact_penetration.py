@@ -503,6 +503,32 @@ def compare(hand: str, seeds: range, candidates: list[str]) -> dict[str, Any]:
     return rows_out
 
 
+def markdown_table(path: str) -> str:
+    """The candidates of a ``compare`` JSON as the table of docs/derivations/contacts.md:
+    max / p99 after the drop (mm), chunks over the bound, cost against the first."""
+    with open(path) as f:
+        res = json.load(f)
+    lines = [
+        "| candidate | hand-part | part-part | part-bin | steps | CPU | P(one) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name, c in res["candidates"].items():
+        cells = []
+        for pair in PAIRS:
+            a = c["after_drop"][pair]
+            ok = "**" if a["meets_bound"] else ""
+            cells.append(
+                f"{ok}{a['max_mm']:.2f}{ok} / {a['p99_mm']:.2f} "
+                f"({a['chunks_over_bound']} of {a['chunks']})"
+            )
+        k = sum(h == 1 for h in c["held"])
+        lines.append(
+            f"| {name} | {' | '.join(cells)} | {c['steps_ratio']:.2f} | "
+            f"{c['cpu_ratio']:.2f} | {k}/{len(c['held'])} |"
+        )
+    return "\n".join(lines)
+
+
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="stage", required=True)
@@ -512,6 +538,8 @@ def _parser() -> argparse.ArgumentParser:
     cmp.add_argument("--first-seed", type=int, default=0)
     cmp.add_argument("--candidate", action="append", required=True, help=parse_candidate.__doc__)
     cmp.add_argument("--out", required=True)
+    tab = sub.add_parser("table", help="A compare JSON as a markdown table.")
+    tab.add_argument("json")
     for name in ("depth", "converge"):
         p = sub.add_parser(name)
         p.add_argument("--hand", choices=sorted(HANDS), default="bin")
@@ -531,6 +559,9 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> None:
     args = _parser().parse_args(argv)
+    if args.stage == "table":
+        print(markdown_table(args.json))
+        return
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     if args.stage == "compare":
         t0 = time.perf_counter()

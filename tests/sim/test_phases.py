@@ -44,7 +44,7 @@ def _sphere_bin(*xy: tuple[float, float]) -> SceneSpec:
 
 def _ready(scene: SceneSpec, ep: EpisodeSpec) -> tuple[Physics, Runner]:
     physics = physics_for(SimpleHandSpec(), scene)
-    runner = Runner(physics, ep.chunk_steps, ep.penetration_tol)
+    runner = Runner(physics, ep.steps_per_chunk(physics.timestep), ep.penetration_tol)
     drop_objects(runner, rng=np.random.default_rng(0), settle_time=0.3)
     return physics, runner
 
