@@ -298,8 +298,9 @@ def grasp(scene_kind: str, as_json: bool, **kw: Any) -> None:
     type=click.Choice(["0.002", "0.001", "0.0005"]),
     default=None,
     callback=lambda _ctx, _p, v: None if v is None else float(v),
-    help="MuJoCo step, s: 0.001 and 0.0005 harden the contacts (fingers <= 0.5 mm into "
-    "parts, docs/derivations/contacts.md) at 1.7x and 3.4x the CPU [default: 0.002].",
+    help="MuJoCo step of the bin, s: the default 0.001 keeps every penetration within "
+    "issue 12's bounds (docs/derivations/contacts.md); 0.002 is the old, softer one "
+    "[default: 0.001].",
 )
 @click.option(
     "--max-seeds",
