@@ -457,8 +457,11 @@ def _events_summary(events: list[dict[str, Any]]) -> dict[str, Any]:
     return out
 
 
-def compare(hand: str, seeds: range, candidates: list[str]) -> dict[str, Any]:
-    """Depth and cost of each candidate on the same seeds, in this one process."""
+def compare(
+    hand: str, seeds: range, candidates: list[str], cost_only: bool = False
+) -> dict[str, Any]:
+    """Depth and cost of each candidate on the same seeds, in this one process
+    (``cost_only``: no depth recorded, the CPU of the episodes alone)."""
     rows_out: dict[str, Any] = {}
     for text in candidates:
         name, f = parse_candidate(text)
@@ -473,12 +476,16 @@ def compare(hand: str, seeds: range, candidates: list[str]) -> dict[str, Any]:
         rec = DepthRecorder()
         _phased(rec)
         t0 = time.process_time()
-        rows = grasps(hand, seeds, float(f.get("dt", scene_mod.BIN_TIMESTEP)), rec)
+        # Without a recorder (cost_only) the CPU is the episode's own: the recorder
+        # runs Python after every chunk, and the smooth shake has 20x the chunks.
+        rows = grasps(
+            hand, seeds, float(f.get("dt", scene_mod.BIN_TIMESTEP)), None if cost_only else rec
+        )
         cpu = time.process_time() - t0
         rows_out[name] = {
             "fields": f,
-            "after_drop": after_drop(rec),
-            "depth": depth_report(rec),
+            "after_drop": None if cost_only else after_drop(rec),
+            "depth": None if cost_only else depth_report(rec),
             "p_one": sum(r["held"] == 1 for r in rows) / len(rows),
             "held": [r["held"] for r in rows],
             "statuses": {s: sum(r["status"] == s for r in rows) for s in ("ok", "timeout")},
@@ -487,7 +494,7 @@ def compare(hand: str, seeds: range, candidates: list[str]) -> dict[str, Any]:
             "deep_events": _events_summary(rec.events),
             "events": rec.events,
         }
-        print(name, json.dumps(rows_out[name]["after_drop"]), file=sys.stderr)
+        print(name, json.dumps(rows_out[name]["after_drop"]), f"{cpu:.0f} cpu-s", file=sys.stderr)
         print(name, json.dumps(rows_out[name]["deep_events"]), f"{cpu:.0f} cpu-s", file=sys.stderr)
     first = next(iter(rows_out.values()))
     for r in rows_out.values():
@@ -538,6 +545,7 @@ def _parser() -> argparse.ArgumentParser:
     cmp.add_argument("--first-seed", type=int, default=0)
     cmp.add_argument("--candidate", action="append", required=True, help=parse_candidate.__doc__)
     cmp.add_argument("--out", required=True)
+    cmp.add_argument("--cost-only", action="store_true", help="No depth recorder.")
     tab = sub.add_parser("table", help="A compare JSON as a markdown table.")
     tab.add_argument("json")
     for name in ("depth", "converge"):
@@ -566,7 +574,8 @@ def main(argv: list[str] | None = None) -> None:
     if args.stage == "compare":
         t0 = time.perf_counter()
         res = {"stage": "compare", "hand": args.hand, "seeds": [seeds.start, seeds.stop]}
-        res["candidates"] = compare(args.hand, seeds, args.candidate)
+        res["candidates"] = compare(args.hand, seeds, args.candidate, args.cost_only)
+        res["cost_only"] = args.cost_only
         res["wall_s"] = round(time.perf_counter() - t0, 1)
         with open(args.out, "w") as f:
             json.dump(res, f, indent=1)
