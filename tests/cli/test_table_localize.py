@@ -220,7 +220,11 @@ def test_predict_with_the_load(tmp_path: Path) -> None:
     # Nothing held: no load; k parts held: about k part weights (9.81 m/s^2).
     weight = make_object("cylinder").mass * 9.81
     assert np.all(np.abs(loads[held == 0]) < 0.1 * weight)
-    assert np.all(np.abs(loads[held > 0] / held[held > 0] - weight) < 0.1 * weight)
+    # A settled lift (status ok) hangs the held parts on the wrist; a withdraw that timed
+    # out reads the load of a part still moving in the hand.
+    settled = np.array(table.column("status").to_pylist()) == "ok"
+    ok = (held > 0) & settled
+    assert np.all(np.abs(loads[ok] / held[ok] - weight) < 0.1 * weight)
     assert np.any(held == 1), "a 12-grasp bin table of this design holds some single parts"
     model = tmp_path / "m.npz"
     code, text = invoke(
