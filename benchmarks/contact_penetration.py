@@ -22,7 +22,6 @@ steps (``hands.mjcf.contact_solref``), so halving the step also hardens the cont
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import math
 import sys
@@ -34,16 +33,23 @@ import numpy as np
 
 import simplehands.hands.mjcf as hand_mjcf_mod
 import simplehands.sim.episode as episode_mod
-import simplehands.sim.objects_mjcf as objects_mod
 import simplehands.sim.scene as scene_mod
+from _contact_candidates import (
+    PAIRS,
+    apply,
+    markdown_table,
+    parse_candidate,
+    set_contacts,
+    shake_patched,
+    sweep_patched,
+)
+from _contact_geometry import _TYPES, exact_depth
 from simplehands.geometry import parse_object_counts
 from simplehands.hands import bin_hand
 from simplehands.hands.registry import resolve_hand
 from simplehands.sim import BIN_FRICTION, SceneSpec, bin_episode, run_grasp
-from simplehands.sim.episode import clear_caches
 from simplehands.sim.physics import Physics
 
-PAIRS = ("hand-part", "part-part", "part-bin")
 PHASES = ("drop", "shake", "sweep", "reach", "close", "lift")
 
 #: The hands measured: today's bin design and its three-finger, low-friction variant
@@ -57,14 +63,6 @@ HANDS: dict[str, Callable[[], tuple[Any, dict[str, Any]]]] = {
         resolve_hand("paper-bin").episode_overrides(),
     ),
 }
-#: The contact constants and solver options as shipped, restored between candidates.
-DEFAULTS = {
-    "solref": None,
-    "solimp": hand_mjcf_mod.HAND_SOLIMP,
-    "option": scene_mod.SOLVER_OPTIONS,
-    "flag": scene_mod.BIN_FLAGS,
-}
-_SOLREF_FN = hand_mjcf_mod.contact_solref
 
 
 class DepthRecorder:
@@ -120,115 +118,6 @@ class DepthRecorder:
         }
 
 
-_TYPES = {0: "plane", 2: "sphere", 3: "capsule", 5: "cylinder", 6: "box", 7: "mesh"}
-
-
-def _sdf(kind: str, size: Any, p: Any) -> Any:
-    """Signed distance of points ``p`` (n, 3), in a geom's frame, to that geom (m)."""
-    r = size[0]
-    if kind == "sphere":
-        return np.linalg.norm(p, axis=1) - r
-    if kind == "capsule":
-        q = p.copy()
-        q[:, 2] -= np.clip(q[:, 2], -size[1], size[1])
-        return np.linalg.norm(q, axis=1) - r
-    if kind == "cylinder":
-        dd = np.stack([np.hypot(p[:, 0], p[:, 1]) - r, np.abs(p[:, 2]) - size[1]], axis=1)
-        return np.minimum(dd.max(axis=1), 0.0) + np.linalg.norm(np.maximum(dd, 0.0), axis=1)
-    if kind == "box":
-        qq = np.abs(p) - np.asarray(size[:3])
-        return np.minimum(qq.max(axis=1), 0.0) + np.linalg.norm(np.maximum(qq, 0.0), axis=1)
-    if kind == "plane":
-        return p[:, 2]
-    raise ValueError(kind)
-
-
-def _surface(kind: str, size: Any, n: int = 48) -> Any:
-    """Points (k, 3) on a geom's surface in its frame, rims included (about 1 mm apart
-    on a 5 mm part)."""
-    t = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
-    ring = np.stack([np.cos(t), np.sin(t), np.zeros(n)], axis=1)
-    r = size[0]
-    if kind == "sphere":
-        u = np.linspace(-1, 1, n)[:, None, None]
-        pts = np.sqrt(1 - u**2) * ring[None] + u * np.array([0, 0, 1.0])
-        return r * pts.reshape(-1, 3)
-    if kind in ("cylinder", "capsule"):
-        h = size[1]
-        zs = np.linspace(-h, h, max(2, int(2 * h / (0.5 * r * 2 * np.pi / n)) + 1))
-        side = (r * ring[None] + zs[:, None, None] * np.array([0, 0, 1.0])).reshape(-1, 3)
-        if kind == "capsule":
-            caps = _surface("sphere", size, n)
-            caps[:, 2] += np.where(caps[:, 2] >= 0, h, -h)
-            return np.concatenate([side, caps])
-        rad = np.linspace(0.0, r, n // 4)[:, None, None]
-        disk = (rad * ring[None]).reshape(-1, 3)
-        lid = np.array([0.0, 0.0, h])
-        return np.concatenate([side, disk + lid, disk - lid])
-    if kind == "box":
-        g = np.linspace(-1, 1, n // 2)
-        a, b = np.meshgrid(g, g)
-        a, b = a.ravel(), b.ravel()
-        faces = []
-        for ax in range(3):
-            for sgn in (-1.0, 1.0):
-                f = np.empty((a.size, 3))
-                f[:, ax] = sgn
-                f[:, (ax + 1) % 3], f[:, (ax + 2) % 3] = a, b
-                faces.append(f)
-        return np.concatenate(faces) * np.asarray(size[:3])
-    raise ValueError(kind)
-
-
-def _mesh_vertices(m: Any, g: int) -> Any:
-    """Vertices (k, 3) of a mesh geom in the geom's frame."""
-    mid = int(m.geom_dataid[g])
-    start, n = int(m.mesh_vertadr[mid]), int(m.mesh_vertnum[mid])
-    return np.asarray(m.mesh_vert[start : start + n], dtype=np.float64)
-
-
-def _mesh_surface_and_sdf(m: Any, g: int) -> tuple[Any, Any]:
-    """Surface points of a (convex) mesh geom and its signed distance function: the
-    largest face-plane distance, exact inside the hull (where a depth is read)."""
-    from scipy.spatial import ConvexHull
-
-    hull = ConvexHull(_mesh_vertices(m, g))
-    tri = hull.points[hull.simplices]  # (f, 3, 3)
-    w = np.stack(np.meshgrid(np.linspace(0, 1, 9), np.linspace(0, 1, 9)), -1).reshape(-1, 2)
-    w = w[w.sum(axis=1) <= 1.0]
-    bary = np.column_stack([1.0 - w.sum(axis=1), w])  # (k, 3)
-    pts = np.einsum("kj,fjd->fkd", bary, tri).reshape(-1, 3)
-    eq = hull.equations
-
-    def sdf(p: Any) -> Any:
-        return (p @ eq[:, :3].T + eq[:, 3]).max(axis=1)
-
-    return pts, sdf
-
-
-def exact_depth(m: Any, d: Any, g1: int, g2: int) -> float:
-    """How deep one geom's surface is inside the other, from the shapes themselves (m).
-
-    The deepest surface point of either geom inside the other (by the other's exact
-    signed distance function): a lower bound on the depth of the overlap that equals
-    it for the line and face contacts of parts, independent of MuJoCo's collision code.
-    """
-    worst = 0.0
-    for a, b in ((g1, g2), (g2, g1)):
-        ka, kb = _TYPES.get(int(m.geom_type[a])), _TYPES.get(int(m.geom_type[b]))
-        if ka in (None, "plane") or kb is None:
-            continue
-        pts = _mesh_surface_and_sdf(m, a)[0] if ka == "mesh" else _surface(ka, m.geom_size[a])
-        world = pts @ d.geom_xmat[a].reshape(3, 3).T + d.geom_xpos[a]
-        local = (world - d.geom_xpos[b]) @ d.geom_xmat[b].reshape(3, 3)
-        if kb == "mesh":
-            sd = _mesh_surface_and_sdf(m, b)[1](local)
-        else:
-            sd = _sdf(kb, m.geom_size[b], local)
-        worst = max(worst, float(-sd.min()))
-    return worst
-
-
 #: The recorder the wrapped phase functions tell their phase (the latest ``_phased``).
 _CURRENT: list[DepthRecorder] = []
 
@@ -251,9 +140,9 @@ def _phased(rec: DepthRecorder) -> None:
         setattr(episode_mod, name, inner)
 
     if not getattr(episode_mod.shake_bin, "_phased", False):
-        episode_mod.shake_bin = _shake
+        episode_mod.shake_bin = shake_patched
     if not getattr(episode_mod.sweep_bin, "_phased", False):
-        episode_mod.sweep_bin = _sweep
+        episode_mod.sweep_bin = sweep_patched
     for name, phase in (
         ("drop_objects", "drop"),
         ("shake_bin", "shake"),
@@ -263,72 +152,6 @@ def _phased(rec: DepthRecorder) -> None:
         ("withdraw", "lift"),
     ):
         wrap(name, phase)
-
-
-def set_contacts(solref: str | None, solimp: str | None) -> None:
-    """Replace the contact constants in every module that writes them (this process):
-    a fixed ``solref`` instead of :func:`~simplehands.hands.mjcf.contact_solref`'s two
-    steps, and ``solimp``."""
-    for mod in (hand_mjcf_mod, objects_mod, scene_mod):
-        if solref is not None:
-            mod.contact_solref = lambda timestep: solref  # type: ignore[attr-defined]
-        else:
-            mod.contact_solref = _SOLREF_FN  # type: ignore[attr-defined]
-        if solimp is not None:
-            mod.HAND_SOLIMP = solimp  # type: ignore[attr-defined]
-    clear_caches()
-
-
-_HAND_MJCF = scene_mod.hand_mjcf
-
-
-def set_xy_force(force: str | None) -> None:
-    """Replace the wrist x/y servos' force limit (50 N in hands/mjcf.py) in this process."""
-    if force is None:
-        scene_mod.hand_mjcf = _HAND_MJCF  # type: ignore[attr-defined]
-        return
-
-    def patched(*a: Any, **k: Any) -> Any:
-        hm = _HAND_MJCF(*a, **k)
-        acts = hm.actuators.replace('forcerange="-50 50"', f'forcerange="-{force} {force}"')
-        return dataclasses.replace(hm, actuators=acts)
-
-    scene_mod.hand_mjcf = patched  # type: ignore[attr-defined]
-
-
-_SHAKE = getattr(episode_mod.shake_bin, "_orig", episode_mod.shake_bin)
-_SHAKE_MOVE: list[float | None] = [None]
-
-
-def set_shake_move(period: str | None) -> None:
-    """Move the shaken bin every ``period`` s (``prep.shake_bin``'s ``move_period``;
-    0.04 is once per control chunk, as before); ``None``: the shipped period."""
-    _SHAKE_MOVE[0] = None if period is None else float(period)
-
-
-def _shake(runner: Any, **kw: Any) -> None:
-    if _SHAKE_MOVE[0] is not None:
-        kw["move_period"] = _SHAKE_MOVE[0]
-    _SHAKE(runner, **kw)
-
-
-_FACETS = scene_mod.BIN_CYLINDER_FACETS
-
-
-def set_cyl_mesh(n: str | None) -> None:
-    """Cylinder parts in the bin as an ``n``-gon prism (0: MuJoCo cylinders;
-    ``scene.BIN_CYLINDER_FACETS``); ``None`` restores the shipped count."""
-    scene_mod.BIN_CYLINDER_FACETS = _FACETS if n is None else int(n)  # type: ignore[misc]
-
-
-_SWEEP = getattr(episode_mod.sweep_bin, "_orig", episode_mod.sweep_bin)
-_SWEEP_SPEED: list[float | None] = [None]
-
-
-def _sweep(runner: Any, **kw: Any) -> None:
-    if _SWEEP_SPEED[0] is not None:
-        kw["speed"] = _SWEEP_SPEED[0]
-    _SWEEP(runner, **kw)
 
 
 def grasps(
@@ -395,34 +218,6 @@ BOUNDS = {"hand-part": 0.0005, "part-part": 0.001, "part-bin": 0.001}
 PASS_THROUGH = 0.02
 
 
-def parse_candidate(text: str) -> tuple[str, dict[str, str]]:
-    """``NAME:dt=0.002;solref=0.004 1;solimp=...;option=...;flag=...`` as (name, fields);
-    a key left out is the shipped setting (``dt``: ``scene.BIN_TIMESTEP``)
-    (``flag``: attributes of the bin's ``<option><flag/>``, e.g. ``speculative="enable"``;
-    ``xyforce``: the force limit of the wrist's x and y servos, N, shipped 50;
-    ``shakemove``: how often the shaken bin is moved along its circle, s, shipped
-    ``prep.SHAKE_MOVE_PERIOD``, 0.04 the old once per control chunk; ``cylmesh``:
-    cylinder parts collide as an N-gon prism (0: as MuJoCo cylinders; shipped
-    ``scene.BIN_CYLINDER_FACETS``); ``sweepspeed``: the sweep's speed, m/s, shipped
-    the reach speed 0.2)."""
-    name, _, rest = text.partition(":")
-    fields = dict(kv.split("=", 1) for kv in rest.split(";") if kv)
-    unknown = set(fields) - {
-        "dt",
-        "solref",
-        "solimp",
-        "option",
-        "flag",
-        "xyforce",
-        "shakemove",
-        "cylmesh",
-        "sweepspeed",
-    }
-    if unknown:
-        raise SystemExit(f"candidate {name}: unknown keys {sorted(unknown)}")
-    return name, fields
-
-
 def after_drop(rec: DepthRecorder) -> dict[str, Any]:
     """Deepest and p99 penetration per pair class over every phase after the drop."""
     out: dict[str, Any] = {}
@@ -465,14 +260,7 @@ def compare(
     rows_out: dict[str, Any] = {}
     for text in candidates:
         name, f = parse_candidate(text)
-        set_contacts(f.get("solref"), f.get("solimp", DEFAULTS["solimp"]))
-        scene_mod.SOLVER_OPTIONS = f.get("option", DEFAULTS["option"])
-        scene_mod.BIN_FLAGS = f.get("flag", DEFAULTS["flag"])
-        set_xy_force(f.get("xyforce"))
-        set_shake_move(f.get("shakemove"))
-        set_cyl_mesh(f.get("cylmesh"))
-        _SWEEP_SPEED[0] = None if "sweepspeed" not in f else float(f["sweepspeed"])
-        clear_caches()
+        apply(f)
         rec = DepthRecorder()
         _phased(rec)
         t0 = time.process_time()
@@ -500,40 +288,8 @@ def compare(
     for r in rows_out.values():
         r["cpu_ratio"] = round(r["cpu_s_per_grasp"] / first["cpu_s_per_grasp"], 2)
         r["steps_ratio"] = round(r["steps_per_grasp"] / first["steps_per_grasp"], 2)
-    set_contacts(None, DEFAULTS["solimp"])
-    scene_mod.SOLVER_OPTIONS = DEFAULTS["option"]
-    scene_mod.BIN_FLAGS = DEFAULTS["flag"]
-    set_xy_force(None)
-    set_shake_move(None)
-    set_cyl_mesh(None)
-    _SWEEP_SPEED[0] = None
+    apply({})
     return rows_out
-
-
-def markdown_table(path: str) -> str:
-    """The candidates of a ``compare`` JSON as the table of docs/derivations/contacts.md:
-    max / p99 after the drop (mm), chunks over the bound, cost against the first."""
-    with open(path) as f:
-        res = json.load(f)
-    lines = [
-        "| candidate | hand-part | part-part | part-bin | steps | CPU | P(one) |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for name, c in res["candidates"].items():
-        cells = []
-        for pair in PAIRS:
-            a = c["after_drop"][pair]
-            ok = "**" if a["meets_bound"] else ""
-            cells.append(
-                f"{ok}{a['max_mm']:.2f}{ok} / {a['p99_mm']:.2f} "
-                f"({a['chunks_over_bound']} of {a['chunks']})"
-            )
-        k = sum(h == 1 for h in c["held"])
-        lines.append(
-            f"| {name} | {' | '.join(cells)} | {c['steps_ratio']:.2f} | "
-            f"{c['cpu_ratio']:.2f} | {k}/{len(c['held'])} |"
-        )
-    return "\n".join(lines)
 
 
 def _parser() -> argparse.ArgumentParser:
