@@ -33,16 +33,23 @@ import numpy as np
 
 import simplehands.hands.mjcf as hand_mjcf_mod
 import simplehands.sim.episode as episode_mod
-import simplehands.sim.objects_mjcf as objects_mod
 import simplehands.sim.scene as scene_mod
+from _contact_candidates import (
+    PAIRS,
+    apply,
+    markdown_table,
+    parse_candidate,
+    set_contacts,
+    shake_patched,
+    sweep_patched,
+)
+from _contact_geometry import _TYPES, exact_depth
 from simplehands.geometry import parse_object_counts
 from simplehands.hands import bin_hand
 from simplehands.hands.registry import resolve_hand
 from simplehands.sim import BIN_FRICTION, SceneSpec, bin_episode, run_grasp
-from simplehands.sim.episode import clear_caches
 from simplehands.sim.physics import Physics
 
-PAIRS = ("hand-part", "part-part", "part-bin")
 PHASES = ("drop", "shake", "sweep", "reach", "close", "lift")
 
 #: The hands measured: today's bin design and its three-finger, low-friction variant
@@ -56,25 +63,25 @@ HANDS: dict[str, Callable[[], tuple[Any, dict[str, Any]]]] = {
         resolve_hand("paper-bin").episode_overrides(),
     ),
 }
-#: The contact constants and solver options as shipped, restored between candidates.
-DEFAULTS = {
-    "solref": None,
-    "solimp": hand_mjcf_mod.HAND_SOLIMP,
-    "option": scene_mod.SOLVER_OPTIONS,
-}
-_SOLREF_FN = hand_mjcf_mod.contact_solref
 
 
 class DepthRecorder:
-    """Deepest penetration per (phase, pair class) over every chunk it sees."""
+    """Deepest penetration per (phase, pair class) over every chunk it sees.
+
+    A chunk whose deepest contact of a class after the drop is past the class's bound
+    is checked against the geometry itself (:func:`exact_depth`), so a convex-convex
+    depth estimate is not mistaken for sinking, nor sinking for an estimate.
+    """
 
     def __init__(self) -> None:
         self.phase = "drop"
         self.max = {(ph, p): 0.0 for ph in PHASES for p in PAIRS}
         self.samples: dict[tuple[str, str], list[float]] = {k: [] for k in self.max}
+        self.events: list[dict[str, Any]] = []
+        self.seed = -1
 
     def __call__(self, physics: Physics) -> None:
-        _m, d = physics._handles()
+        m, d = physics._handles()
         n = physics.n_objects
         if d.ncon == 0:
             return
@@ -87,10 +94,28 @@ class DepthRecorder:
         part_bin = (obj[:, 0] & (kind[:, 1] == 2)) | (obj[:, 1] & (kind[:, 0] == 2))
         for name, mask in zip(PAIRS, (hand_part, part_part, part_bin), strict=True):
             if mask.any():
-                worst = max(float(depth[mask].max()), 0.0)
+                i = int(np.flatnonzero(mask)[np.argmax(depth[mask])])
+                worst = max(float(depth[i]), 0.0)
                 key = (self.phase, name)
                 self.max[key] = max(self.max[key], worst)
                 self.samples[key].append(worst)
+                if self.phase != "drop" and worst > BOUNDS[name] and len(self.events) < 500:
+                    self.events.append(self._event(m, d, name, int(geom[i, 0]), int(geom[i, 1])))
+                    self.events[-1]["contact_mm"] = round(1e3 * worst, 3)
+
+    def _event(self, m: Any, d: Any, pair: str, g1: int, g2: int) -> dict[str, Any]:
+        import mujoco
+
+        fromto = np.zeros(6)
+        gd = mujoco.mj_geomDistance(m, d, g1, g2, 0.05, fromto)
+        return {
+            "seed": self.seed,
+            "phase": self.phase,
+            "pair": pair,
+            "types": [_TYPES.get(int(m.geom_type[g]), "?") for g in (g1, g2)],
+            "geom_distance_mm": round(-1e3 * gd, 3),
+            "sampled_mm": round(1e3 * exact_depth(m, d, g1, g2), 3),
+        }
 
 
 #: The recorder the wrapped phase functions tell their phase (the latest ``_phased``).
@@ -114,6 +139,10 @@ def _phased(rec: DepthRecorder) -> None:
         inner._orig = fn  # type: ignore[attr-defined]
         setattr(episode_mod, name, inner)
 
+    if not getattr(episode_mod.shake_bin, "_phased", False):
+        episode_mod.shake_bin = shake_patched
+    if not getattr(episode_mod.sweep_bin, "_phased", False):
+        episode_mod.sweep_bin = sweep_patched
     for name, phase in (
         ("drop_objects", "drop"),
         ("shake_bin", "shake"),
@@ -125,36 +154,30 @@ def _phased(rec: DepthRecorder) -> None:
         wrap(name, phase)
 
 
-def set_contacts(solref: str | None, solimp: str | None) -> None:
-    """Replace the contact constants in every module that writes them (this process):
-    a fixed ``solref`` instead of :func:`~simplehands.hands.mjcf.contact_solref`'s two
-    steps, and ``solimp``."""
-    for mod in (hand_mjcf_mod, objects_mod, scene_mod):
-        if solref is not None:
-            mod.contact_solref = lambda timestep: solref  # type: ignore[attr-defined]
-        else:
-            mod.contact_solref = _SOLREF_FN  # type: ignore[attr-defined]
-        if solimp is not None:
-            mod.HAND_SOLIMP = solimp  # type: ignore[attr-defined]
-    clear_caches()
-
-
 def grasps(
-    hand_name: str, seeds: range, timestep: float, rec: DepthRecorder | None
+    hand_name: str,
+    seeds: range,
+    timestep: float,
+    rec: DepthRecorder | None,
+    contacts: str = "hard",
 ) -> list[dict[str, Any]]:
-    """Shake+sweep grasps of ``cylinder:10``, one per seed: held count and status."""
+    """Shake+sweep grasps of ``cylinder:10``, one per seed: held count and status
+    (``contacts``: the scene's profile, ``SceneSpec.contacts``; the candidates of
+    ``compare`` modify the ``hard`` one)."""
     hand, settings = HANDS[hand_name]()
     scene = SceneSpec(
         kind="bin",
         objects=parse_object_counts("cylinder:10"),
         friction=BIN_FRICTION,
         timestep=timestep,
+        contacts=contacts,
     )
-    # Keep the control period in seconds when the step changes.
-    chunk = max(1, round(20 * 0.002 / timestep))
-    ep = bin_episode(shake=True, sweep=True, chunk_steps=chunk, **settings)
+    # The control period stays 40 ms at every step (EpisodeSpec.steps_per_chunk).
+    ep = bin_episode(shake=True, sweep=True, **settings)
     rows = []
     for s in seeds:
+        if rec is not None:
+            rec.seed = s
         out = run_grasp(hand, scene, rng=np.random.default_rng([s, 12]), episode=ep, recorder=rec)
         rows.append(
             {"seed": s, "held": int(out.held.sum()), "status": out.status, "steps": out.steps}
@@ -202,16 +225,6 @@ BOUNDS = {"hand-part": 0.0005, "part-part": 0.001, "part-bin": 0.001}
 PASS_THROUGH = 0.02
 
 
-def parse_candidate(text: str) -> tuple[str, dict[str, str]]:
-    """``NAME:dt=0.002;solref=0.004 1;solimp=...;option=...`` as (name, fields)."""
-    name, _, rest = text.partition(":")
-    fields = dict(kv.split("=", 1) for kv in rest.split(";") if kv)
-    unknown = set(fields) - {"dt", "solref", "solimp", "option"}
-    if unknown:
-        raise SystemExit(f"candidate {name}: unknown keys {sorted(unknown)}")
-    return name, fields
-
-
 def after_drop(rec: DepthRecorder) -> dict[str, Any]:
     """Deepest and p99 penetration per pair class over every phase after the drop."""
     out: dict[str, Any] = {}
@@ -230,35 +243,59 @@ def after_drop(rec: DepthRecorder) -> dict[str, Any]:
     return out
 
 
-def compare(hand: str, seeds: range, candidates: list[str]) -> dict[str, Any]:
-    """Depth and cost of each candidate on the same seeds, in this one process."""
+def _events_summary(events: list[dict[str, Any]]) -> dict[str, Any]:
+    """Per pair class: chunks past the bound by MuJoCo's contact depth, how many the
+    geometry confirms (sampled depth past the bound), and the deepest of each."""
+    out = {}
+    for pair in PAIRS:
+        ev = [e for e in events if e["pair"] == pair]
+        real = [e for e in ev if e["sampled_mm"] > 1e3 * BOUNDS[pair]]
+        out[pair] = {
+            "over_bound": len(ev),
+            "confirmed": len(real),
+            "max_contact_mm": max((e["contact_mm"] for e in ev), default=0.0),
+            "max_sampled_mm": max((e["sampled_mm"] for e in ev), default=0.0),
+        }
+    return out
+
+
+def compare(
+    hand: str, seeds: range, candidates: list[str], cost_only: bool = False
+) -> dict[str, Any]:
+    """Depth and cost of each candidate on the same seeds, in this one process
+    (``cost_only``: no depth recorded, the CPU of the episodes alone)."""
     rows_out: dict[str, Any] = {}
     for text in candidates:
         name, f = parse_candidate(text)
-        set_contacts(f.get("solref"), f.get("solimp", DEFAULTS["solimp"]))
-        scene_mod.SOLVER_OPTIONS = f.get("option", DEFAULTS["option"])
+        apply(f)
         rec = DepthRecorder()
         _phased(rec)
         t0 = time.process_time()
-        rows = grasps(hand, seeds, float(f.get("dt", 0.002)), rec)
+        # Without a recorder (cost_only) the CPU is the episode's own: the recorder
+        # runs Python after every chunk, and the smooth shake has 20x the chunks.
+        rows = grasps(
+            hand, seeds, float(f.get("dt", scene_mod.BIN_TIMESTEP)), None if cost_only else rec
+        )
         cpu = time.process_time() - t0
         rows_out[name] = {
             "fields": f,
-            "after_drop": after_drop(rec),
-            "depth": depth_report(rec),
+            "after_drop": None if cost_only else after_drop(rec),
+            "depth": None if cost_only else depth_report(rec),
             "p_one": sum(r["held"] == 1 for r in rows) / len(rows),
             "held": [r["held"] for r in rows],
             "statuses": {s: sum(r["status"] == s for r in rows) for s in ("ok", "timeout")},
             "steps_per_grasp": float(np.mean([r["steps"] for r in rows])),
             "cpu_s_per_grasp": round(cpu / len(rows), 3),
+            "deep_events": _events_summary(rec.events),
+            "events": rec.events,
         }
         print(name, json.dumps(rows_out[name]["after_drop"]), f"{cpu:.0f} cpu-s", file=sys.stderr)
+        print(name, json.dumps(rows_out[name]["deep_events"]), f"{cpu:.0f} cpu-s", file=sys.stderr)
     first = next(iter(rows_out.values()))
     for r in rows_out.values():
         r["cpu_ratio"] = round(r["cpu_s_per_grasp"] / first["cpu_s_per_grasp"], 2)
         r["steps_ratio"] = round(r["steps_per_grasp"] / first["steps_per_grasp"], 2)
-    set_contacts(None, DEFAULTS["solimp"])
-    scene_mod.SOLVER_OPTIONS = DEFAULTS["option"]
+    apply({})
     return rows_out
 
 
@@ -271,12 +308,16 @@ def _parser() -> argparse.ArgumentParser:
     cmp.add_argument("--first-seed", type=int, default=0)
     cmp.add_argument("--candidate", action="append", required=True, help=parse_candidate.__doc__)
     cmp.add_argument("--out", required=True)
+    cmp.add_argument("--cost-only", action="store_true", help="No depth recorder.")
+    tab = sub.add_parser("table", help="A compare JSON as a markdown table.")
+    tab.add_argument("json")
     for name in ("depth", "converge"):
         p = sub.add_parser(name)
         p.add_argument("--hand", choices=sorted(HANDS), default="bin")
         p.add_argument("--seeds", type=int, default=20)
         p.add_argument("--first-seed", type=int, default=0)
-        p.add_argument("--timestep", type=float, default=0.002)
+        p.add_argument("--timestep", type=float, default=scene_mod.BIN_TIMESTEP)
+        p.add_argument("--contacts", choices=("soft", "hard"), default="hard")
         p.add_argument("--solref", default=None)
         p.add_argument("--solimp", default=None)
         p.add_argument("--out", required=True)
@@ -290,11 +331,15 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> None:
     args = _parser().parse_args(argv)
+    if args.stage == "table":
+        print(markdown_table(args.json))
+        return
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     if args.stage == "compare":
         t0 = time.perf_counter()
         res = {"stage": "compare", "hand": args.hand, "seeds": [seeds.start, seeds.stop]}
-        res["candidates"] = compare(args.hand, seeds, args.candidate)
+        res["candidates"] = compare(args.hand, seeds, args.candidate, args.cost_only)
+        res["cost_only"] = args.cost_only
         res["wall_s"] = round(time.perf_counter() - t0, 1)
         with open(args.out, "w") as f:
             json.dump(res, f, indent=1)
@@ -311,7 +356,7 @@ def main(argv: list[str] | None = None) -> None:
     if args.stage == "depth":
         rec = DepthRecorder()
         _phased(rec)
-        rows = grasps(args.hand, seeds, args.timestep, rec)
+        rows = grasps(args.hand, seeds, args.timestep, rec, args.contacts)
         result |= {"timestep": args.timestep, "depth": depth_report(rec)}
         result["p_one"] = sum(r["held"] == 1 for r in rows) / len(rows)
         result["statuses"] = {s: sum(r["status"] == s for r in rows) for s in ("ok", "timeout")}
@@ -319,7 +364,7 @@ def main(argv: list[str] | None = None) -> None:
         runs = {}
         steps = (0.5 * args.timestep,) if args.only_half else (args.timestep, 0.5 * args.timestep)
         for dt in steps:
-            rows = grasps(args.hand, seeds, dt, None)
+            rows = grasps(args.hand, seeds, dt, None, args.contacts)
             k = sum(r["held"] == 1 for r in rows)
             runs[repr(dt)] = {
                 "p_one": k / len(rows),

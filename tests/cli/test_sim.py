@@ -194,10 +194,19 @@ def test_until_held_that_no_seed_reaches_is_one_line() -> None:
     assert proc.stderr.count("\n") == 1 and "--until-held 3" in proc.stderr
 
 
+def test_bin_contacts_hard_runs_the_hard_profile() -> None:
+    """`--contacts hard`: the 1 ms step of the profile, 40 ms control chunks."""
+    out = invoke("bin", "--objects", "cylinder:2", "--contacts", "hard", "--json")
+    assert out["scene"]["contacts"] == "hard" and out["scene"]["timestep"] == 0.001
+    assert out["steps_per_chunk"] == 40
+    proc = run("bin", "--contacts", "rigid")
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+
+
 def test_bin_timestep_keeps_the_control_period() -> None:
     """`--timestep 0.001` (harder contacts) keeps the 40 ms control period."""
     out = invoke("bin", "--objects", "cylinder:3", "--timestep", "0.001", "--json")
-    assert out["scene"]["timestep"] == 0.001
-    assert out["episode"]["chunk_steps"] * 0.001 == pytest.approx(0.04)
+    assert out["scene"]["timestep"] == 0.001 and out["scene"]["contacts"] == "soft"
+    assert out["steps_per_chunk"] * 0.001 == pytest.approx(0.04)
     proc = run("bin", "--timestep", "0.003")
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1

@@ -173,7 +173,13 @@ def _scene(kw: dict[str, Any], kind: str) -> Any:
         objects = parse_object_counts(kw["objects"])
         friction = BIN_FRICTION if friction is None else friction
         step = {} if kw.get("timestep") is None else {"timestep": kw["timestep"]}
-        return SceneSpec(kind="bin", objects=objects, friction=friction, **step)
+        return SceneSpec(
+            kind="bin",
+            objects=objects,
+            friction=friction,
+            contacts=kw.get("contacts", "soft"),
+            **step,
+        )
     return SceneSpec(
         kind=kind,
         objects=((single_object(kw), 1),),
@@ -193,7 +199,7 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     import numpy as np
 
     from simplehands.cli.guard import writable_dir, writable_file
-    from simplehands.sim import EpisodeSpec, run_grasp
+    from simplehands.sim import EpisodeSpec, bin_episode, run_grasp
 
     # Validate before any work: a destination that cannot be written fails only at the end.
     if kw.get("video") is not None:
@@ -207,12 +213,11 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     design = _design(kw)
     hand = design.hand
     scene = _scene(kw, kind)
-    # The design's episode settings (reach depth, sweep offset): `sim bin --hand bin`
-    # runs the grasp a campaign runs.
-    # A finer step (--timestep, harder contacts: docs/derivations/contacts.md) keeps
-    # the episode's 40 ms control period: the chunk is counted in steps.
-    chunk = max(1, round(EpisodeSpec().chunk_steps * 0.002 / scene.timestep))
-    episode = EpisodeSpec(shake=shake, sweep=sweep, chunk_steps=chunk, **design.episode_overrides())
+    # The design's episode settings (reach depth, sweep offset) over the bin episode:
+    # `sim bin --hand bin` runs the grasp a campaign runs. The control period stays
+    # 40 ms at any --timestep (EpisodeSpec.steps_per_chunk).
+    base = bin_episode if scene.kind == "bin" else EpisodeSpec
+    episode = base(shake=shake, sweep=sweep, **design.episode_overrides())
     recorder = None
     if kw.get("video") is not None or kw.get("frames_dir") is not None:
         from simplehands.sim.render import FrameRecorder
@@ -229,6 +234,7 @@ def _run(kind: str, kw: dict[str, Any], as_json: bool, shake: bool, sweep: bool)
     result["design"] = design.to_dict()
     result["scene"] = scene.to_dict()
     result["episode"] = dataclasses.asdict(episode)
+    result["steps_per_chunk"] = episode.steps_per_chunk(scene.timestep)
     result["seed"] = seed
     result["seeds_tried"] = tried
     save_recording(recorder, kw, result, progress=False if as_json else None)
@@ -298,8 +304,16 @@ def grasp(scene_kind: str, as_json: bool, **kw: Any) -> None:
     type=click.Choice(["0.002", "0.001", "0.0005"]),
     default=None,
     callback=lambda _ctx, _p, v: None if v is None else float(v),
-    help="MuJoCo step, s: 0.001 and 0.0005 harden the contacts (fingers <= 0.5 mm into "
-    "parts, docs/derivations/contacts.md) at 1.7x and 3.4x the CPU [default: 0.002].",
+    help="MuJoCo step of the bin, s [default: the --contacts profile's, 0.002 soft, 0.001 hard].",
+)
+@click.option(
+    "--contacts",
+    type=click.Choice(["soft", "hard"]),
+    default="soft",
+    show_default=True,
+    help="Bin contact profile: hard keeps every penetration within issue 12's bounds "
+    "(1 ms step, cylinders as 24-face prisms, the shaken bin moved every 2 ms) at 2-3x "
+    "the CPU (docs/derivations/contacts.md).",
 )
 @click.option(
     "--max-seeds",

@@ -121,18 +121,28 @@ def shake_bin(
     frequency: float = 3.0,
     duration: float = 1.0,
     settle_time: float = 0.5,
+    move_period: float | None = None,
 ) -> None:
     """Move the bin in a horizontal circle (radius ``amplitude`` m, ``frequency`` Hz).
 
-    The bin is a mocap body moved once per control chunk; then it returns home and
-    the objects settle for ``settle_time``.
+    The bin is a mocap body, put on its circle every ``move_period`` s (the runner's
+    chunk shortened to it during the shake; default: the scene's
+    ``shake_move_period``, once per control chunk in a ``soft`` scene); then it
+    returns home and the objects settle for ``settle_time``.
     """
     ph = runner.physics
     t0 = ph.time
-    while ph.time - t0 < duration:
-        phase = 2.0 * math.pi * frequency * (ph.time - t0)
-        ph.set_bin_offset((amplitude * math.sin(phase), amplitude * (1.0 - math.cos(phase))))
-        runner.chunk()
+    chunk = runner.chunk_steps
+    period = ph.scene.shake_move_period if move_period is None else move_period
+    if period is not None:
+        runner.chunk_steps = max(1, round(period / ph.timestep))
+    try:
+        while ph.time - t0 < duration:
+            phase = 2.0 * math.pi * frequency * (ph.time - t0)
+            ph.set_bin_offset((amplitude * math.sin(phase), amplitude * (1.0 - math.cos(phase))))
+            runner.chunk()
+    finally:
+        runner.chunk_steps = chunk
     ph.set_bin_offset((0.0, 0.0))
     runner.run_for(settle_time)
     hover_over_pile(runner)

@@ -17,6 +17,7 @@ episode compiles and runs.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
@@ -44,9 +45,52 @@ BIN_FRICTION = 0.1
 #: Clearance between the open fingertips and the highest object at the start (m).
 START_CLEARANCE = 0.01
 
+#: The MuJoCo step of the table and palm scenes (s): 2 ms, at which the settled
+#: encoders match the analytic contact angle within 1 mrad (tests/sim/test_agreement.py)
+#: and this hand runs ~120 k steps/s. (tuned)
+TIMESTEP = 0.002
+
+
+class Contacts(StrEnum):
+    """How hard the contacts of a bin scene are (docs/derivations/contacts.md).
+
+    ``soft`` (the default): the bin steps like the table and the palm (``TIMESTEP``),
+    cylinders collide as MuJoCo cylinders, the shaken bin moves once per control
+    chunk; fingers reach up to ~1.5 mm into parts and parts up to ~10 mm into each
+    other in swept heaps. ``hard``: every penetration within issue 12's bounds
+    (finger/palm-part 0.5 mm, part-part and part-bin 1 mm) on the designs measured,
+    at 2-3x the CPU: a ``BIN_TIMESTEP`` step, cylinders as inscribed
+    ``BIN_CYLINDER_FACETS``-face prisms, the bin moved every ``HARD_SHAKE_MOVE_PERIOD``.
+    ``hard`` is not the default because its prisms change what is captured (the bin
+    hand holds one part in 0.35 of 100 grasps with 24 faces, 0.54 with 48, 0.59 with
+    true cylinders at 1 ms): the outcome is not converged in the facet count.
+    Table and palm scenes ignore it.
+    """
+
+    SOFT = "soft"
+    HARD = "hard"
+
+
+#: The MuJoCo step of ``hard`` bin scenes (s): the longest at which the bin grasps keep
+#: every penetration within issue 12's bounds (docs/derivations/contacts.md). (tuned)
+BIN_TIMESTEP = 0.001
+
+#: Cylinder parts in ``hard`` bins collide as the prism of this many faces inscribed in
+#: them (``objects_mjcf.cylinder_prism``): two side-by-side cylinders get one MuJoCo
+#: contact point and sank 2-3 mm into each other in swept heaps; 24 faces kept every
+#: part-part penetration within 0.3 mm (docs/derivations/contacts.md). The flats lie
+#: 0.1 mm inside a 12 mm cylinder. (tuned)
+BIN_CYLINDER_FACETS = 24
+#: How often the shaken bin of a ``hard`` scene is put on its circle (s); once per
+#: 40 ms control chunk its walls jumped 7.5 mm at a time into the parts. (tuned)
+HARD_SHAKE_MOVE_PERIOD = 0.002
+
 #: MuJoCo ``<option>`` attributes besides the step (docs/derivations/contacts.md
 #: compares cone, impratio and noslip candidates against these).
 SOLVER_OPTIONS = 'integrator="implicitfast" cone="pyramidal"'
+#: Attributes of the ``<option><flag/></option>`` element of bin scenes (e.g.
+#: ``multiccd="enable"``); empty writes no flag element.
+BIN_FLAGS = ""
 
 
 @dataclass(frozen=True, slots=True)
@@ -69,9 +113,13 @@ class SceneSpec:
     friction : float
         Friction of the objects, table and bin (the hand's own is in the hand spec).
     timestep : float, s
-        MuJoCo step.
+        MuJoCo step; 0 (the default) takes the scene's: ``BIN_TIMESTEP`` (1 ms) in a
+        bin with ``contacts="hard"``, else ``TIMESTEP`` (2 ms). The contacts' time
+        constant follows the step.
     bin_half_width, bin_wall_height : float, m
         Inner half-width and wall height of the square bin.
+    contacts : {"soft", "hard"}
+        The bin's contact profile (:class:`Contacts`); ``soft`` by default.
     placements : tuple of (7,) float, optional
         Start poses ``[x, y, z, qw, qx, qy, qz]`` (world, m) of every object, for
         constructed cases: instead of the bin's random drop (the objects still settle
@@ -84,10 +132,11 @@ class SceneSpec:
     offset_xy: tuple[float, float] = (0.0, 0.0)
     object_quat: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
     friction: float = 0.0  # (paper) low friction everywhere
-    timestep: float = 0.002  # (tuned) 2 ms steps: this hand runs ~120 k steps/s
+    timestep: float = 0.0  # the kind's step (TIMESTEP, or BIN_TIMESTEP for hard bins)
     bin_half_width: float = 0.1  # (real) a 20 cm tote
     bin_wall_height: float = 0.06  # (real)
     placements: tuple[tuple[float, ...], ...] | None = None
+    contacts: str = Contacts.SOFT
     _names: tuple[str, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -111,7 +160,11 @@ class SceneSpec:
             raise ParameterError("object_quat", self.object_quat, "a non-zero quaternion wxyz")
         object.__setattr__(self, "object_quat", tuple(float(v) for v in q / np.linalg.norm(q)))
         object.__setattr__(self, "friction", check_nonnegative("friction", self.friction))
-        object.__setattr__(self, "timestep", check_positive("timestep", self.timestep))
+        if self.contacts not in tuple(Contacts):
+            raise ParameterError("contacts", self.contacts, "soft or hard")
+        object.__setattr__(self, "contacts", Contacts(self.contacts))
+        step = self.timestep or (BIN_TIMESTEP if self.hard else TIMESTEP)
+        object.__setattr__(self, "timestep", check_positive("timestep", step))
         if self.timestep > 0.01:
             raise ParameterError("timestep", self.timestep, "a step of at most 0.01 s")
         check_positive("bin_half_width", self.bin_half_width)
@@ -125,6 +178,21 @@ class SceneSpec:
             object.__setattr__(self, "placements", pl)
         names = tuple(f"obj_{k}" for k in range(total))
         object.__setattr__(self, "_names", names)
+
+    @property
+    def hard(self) -> bool:
+        """A bin scene with the ``hard`` contact profile (:class:`Contacts`)."""
+        return self.kind == "bin" and self.contacts == Contacts.HARD
+
+    @property
+    def cylinder_facets(self) -> int:
+        """Faces of the prism cylinders collide as (0: MuJoCo cylinders)."""
+        return BIN_CYLINDER_FACETS if self.hard else 0
+
+    @property
+    def shake_move_period(self) -> float | None:
+        """How often the shaken bin moves (s); None: once per control chunk."""
+        return HARD_SHAKE_MOVE_PERIOD if self.hard else None
 
     @property
     def object_names(self) -> tuple[str, ...]:
@@ -147,6 +215,7 @@ class SceneSpec:
             "object_quat": list(self.object_quat),
             "friction": self.friction,
             "timestep": self.timestep,
+            "contacts": str(self.contacts),
             "bin_half_width": self.bin_half_width,
             "bin_wall_height": self.bin_wall_height,
             "placements": None if self.placements is None else [list(p) for p in self.placements],
@@ -264,6 +333,7 @@ def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
             pos=(3.0 + 0.3 * k, 0.0, 0.5),
             friction=scene.friction,
             timestep=scene.timestep,
+            cylinder_facets=scene.cylinder_facets,
         )
         bodies.append(om.body)
         assets.append(om.assets)
@@ -278,7 +348,7 @@ def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
     xml = f"""<mujoco model="simplehands_{scene.kind}">
   <!-- Generated by simplehands.sim.scene from a SimpleHandSpec and a SceneSpec. -->
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="{_f(scene.timestep)}" {SOLVER_OPTIONS}/>
+  <option timestep="{_f(scene.timestep)}" {SOLVER_OPTIONS}{_flags(scene)}
   <!-- implicitfast: the joint and servo damping are integrated implicitly, which keeps
        the light fingers stable at the 2 ms step. -->
   <visual>
@@ -316,6 +386,13 @@ def scene_mjcf(hand: SimpleHandSpec, scene: SceneSpec) -> SceneLayout:
 </mujoco>
 """
     return SceneLayout(xml, palm_down, scene.object_names, tuple(floor))
+
+
+def _flags(scene: SceneSpec) -> str:
+    """The rest of the ``<option`` element: a ``<flag>`` child in bin scenes if any."""
+    if not scene.hard or not BIN_FLAGS:
+        return "/>"
+    return f"><flag {BIN_FLAGS}/></option>"
 
 
 def _top(obj: Any, quat: Any) -> float:
