@@ -39,15 +39,11 @@ def _commit() -> str | None:
 
 
 def _cpu_model() -> str | None:
-    """The CPU's model name (``/proc/cpuinfo`` on Linux; ``platform.processor()`` is
-    empty there, and only the architecture elsewhere)."""
-    try:
-        for line in Path("/proc/cpuinfo").read_text(encoding="utf-8").splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or None
+    """The CPU's model name (``/proc/cpuinfo`` on Linux), None where unknown."""
+    from simplehands.sim.engine import cpu_model
+
+    name = cpu_model()
+    return None if name == "unknown" else name
 
 
 def provenance() -> dict[str, Any]:

@@ -17,7 +17,7 @@ from pathlib import Path
 import mujoco
 
 
-def _cpu_model() -> str:
+def cpu_model() -> str:
     """The CPU's model name (``/proc/cpuinfo`` on Linux), else ``platform.processor()``."""
     try:
         for line in Path("/proc/cpuinfo").read_text(encoding="utf-8").splitlines():
@@ -45,5 +45,5 @@ def engine_info() -> dict[str, str]:
         "simplehands": simplehands.__version__,
         "python": platform.python_version(),
         "machine": platform.machine(),
-        "cpu": _cpu_model(),
+        "cpu": cpu_model(),
     }

@@ -83,18 +83,12 @@ def _rate(k: int, n: int) -> dict[str, Any]:
 
 def _settings() -> Any:
     """A campaign's localizer settings (``CampaignSpec``'s defaults), encoders only."""
-    from simplehands.localize import LocalizerSettings
-    from simplehands.tasks.binpick import CampaignSpec
+    from dataclasses import replace
 
-    c = CampaignSpec()
-    return LocalizerSettings(
-        threshold=c.threshold,
-        position_tol=c.class_position_tol,
-        angle_tol=c.class_angle_tol,
-        min_class_size=c.min_class_size,
-        n_neighbors=c.n_neighbors,
-        use_load=False,
-    )
+    from simplehands.tasks.binpick import CampaignSpec
+    from simplehands.tasks.binpick.models import localizer_settings
+
+    return replace(localizer_settings(CampaignSpec()), use_load=False)
 
 
 def _tables(spec: GeneralitySpec, cache: str | Path | None, workers: int | None) -> list[Path]:
