@@ -174,20 +174,19 @@ def _resolve_design(hand: Any, design: dict[str, Any]) -> Any:
     return replace(d, hand=SimpleHandSpec.from_dict(hand)) if hand else d
 
 
-def campaign_episode(spec: CampaignSpec) -> dict[str, Any]:
-    """The design's ``bin_episode`` overrides that differ from ``bin_episode()``'s
-    (so that the ``bin`` design's tables keep their digests)."""
+def design_episode(overrides: dict[str, Any]) -> dict[str, Any]:
+    """Of a design's episode settings (``HandDesign.episode_overrides()``), those that
+    differ from ``bin_episode()``'s (so that the ``bin`` design's tables keep their
+    digests)."""
     from simplehands.sim.episode import bin_episode
 
     base = bin_episode()
-    return {
-        k: v
-        for k, v in (
-            ("reach_depth", spec.design["reach_depth"]),
-            ("sweep_grasp_offset", spec.design["sweep_grasp_offset"]),
-        )
-        if getattr(base, k) != v
-    }
+    return {k: v for k, v in overrides.items() if getattr(base, k) != v}
+
+
+def campaign_episode(spec: CampaignSpec) -> dict[str, Any]:
+    """The campaign design's ``bin_episode`` overrides (:func:`design_episode`)."""
+    return design_episode({k: spec.design[k] for k in ("reach_depth", "sweep_grasp_offset")})
 
 
 def check_bin(objects: str, friction: float | None = None) -> Any:

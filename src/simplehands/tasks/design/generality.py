@@ -94,14 +94,12 @@ def _settings() -> Any:
 def _tables(spec: GeneralitySpec, cache: str | Path | None, workers: int | None) -> list[Path]:
     """The training and the held-out table of ``spec`` (built into the cache if absent)."""
     from simplehands.hands.registry import resolve_hand
-    from simplehands.sim.episode import bin_episode
     from simplehands.tasks.binpick import check_bin
+    from simplehands.tasks.binpick.spec import design_episode
     from simplehands.tasks.binpick.tables import ensure_table, table_spec
 
     design = resolve_hand(spec.design)
-    base = bin_episode()
-    # The design's episode settings that differ from bin_episode(), as a campaign runs.
-    episode = {k: v for k, v in design.episode_overrides().items() if getattr(base, k) != v}
+    episode = design_episode(design.episode_overrides())  # as a campaign runs it
     paths = []
     for samples, seed in ((spec.train, spec.seed), (spec.test, spec.seed + TEST_SEED_OFFSET)):
         tspec = table_spec(
